@@ -1,0 +1,395 @@
+//! Assembly of the curved deck: nodes on the arc, straight elements along the chords, nodal DOFs
+//! in the local (tangent, radial, vertical) frame of each node, supports as removed DOFs, and
+//! banded global matrices (physics.md §4.2-4.3).
+//!
+//! | symbol | Rust name | meaning | unit |
+//! |---|---|---|---|
+//! | K, M | `K`, `M` | global stiffness and consistent mass on the free DOFs | N/m, kg |
+//! | T_e | `Q` (per node 3x3 block) | nodal-frame to element-local rotation | – |
+//! | δ | `delta` | angle between the nodal tangent and the element chord, ±Δs/(2R) | rad |
+//! | ξ | `xi` | local coordinate on an element, 0 at node 1, 1 at node 2 | – |
+//!
+//! Nodal DOF order: (u_t, u_r, u_z, θ_t, θ_r, θ_z): translations along the tangent, toward the
+//! centre of the curve and up, then rotations about those axes. Every node uses the trajectory
+//! frame at its own arc position, so the supports restrain single DOFs, and all elements of a
+//! deck have bit-identical matrices.
+
+#![allow(non_snake_case)]
+
+use super::frame_element::{local_mass, local_stiffness, point_rows, Mat12, Vec12};
+use super::{BridgeSpec, Layout, Supports};
+use crate::error::{Error, Result};
+use crate::math::SymBanded;
+use std::ops::Range;
+
+/// Nodal DOF indices within a node.
+pub mod dof {
+    /// Tangential (longitudinal) translation.
+    pub const T: usize = 0;
+    /// Radial translation, positive toward the centre of the curve.
+    pub const R: usize = 1;
+    /// Vertical translation, positive up.
+    pub const Z: usize = 2;
+    /// Rotation about the tangent (torsion).
+    pub const RT: usize = 3;
+    /// Rotation about the radial axis (vertical bending slope).
+    pub const RR: usize = 4;
+    /// Rotation about the vertical (lateral bending slope).
+    pub const RZ: usize = 5;
+}
+
+/// One node of the deck.
+#[derive(Debug, Clone)]
+pub struct Node {
+    /// Arc position, m.
+    pub s: f64,
+    /// Index of the structural unit (span for multi-unit, 0 otherwise).
+    pub unit: usize,
+    /// Free-DOF index of each nodal DOF, `None` where restrained.
+    pub dofs: [Option<usize>; 6],
+}
+
+/// One frame element.
+#[derive(Debug, Clone)]
+pub struct Element {
+    /// Node indices.
+    pub nodes: [usize; 2],
+    /// Arc positions of the two nodes, m.
+    pub s: [f64; 2],
+    /// Chord length, m.
+    pub length: f64,
+    /// Span index (0-based).
+    pub span: usize,
+    /// Free-DOF index of each of the 12 element DOFs (nodal frames), `None` where restrained.
+    pub dofs: [Option<usize>; 12],
+    /// Rotation from nodal components to element-local components, per node
+    /// (about the vertical by `delta`): local = Q nodal.
+    pub rot: [(f64, f64); 2],
+}
+
+impl Element {
+    /// Transform a 12-vector from nodal-frame components to element-local components.
+    pub fn to_local(&self, d: &Vec12) -> Vec12 {
+        let mut out = *d;
+        for node in 0..2 {
+            let (c, s) = self.rot[node];
+            for blk in 0..2 {
+                let o = node * 6 + blk * 3;
+                out[o] = c * d[o] - s * d[o + 1];
+                out[o + 1] = s * d[o] + c * d[o + 1];
+            }
+        }
+        out
+    }
+
+    /// Transform a 12-vector from element-local to nodal-frame components (the transpose).
+    pub fn to_nodal(&self, d: &Vec12) -> Vec12 {
+        let mut out = *d;
+        for node in 0..2 {
+            let (c, s) = self.rot[node];
+            for blk in 0..2 {
+                let o = node * 6 + blk * 3;
+                out[o] = c * d[o] + s * d[o + 1];
+                out[o + 1] = -s * d[o] + c * d[o + 1];
+            }
+        }
+        out
+    }
+
+    /// The 12 x 12 transformation T_e (local = T_e nodal).
+    pub fn transform(&self) -> Mat12 {
+        let mut t = Mat12::zeros();
+        for node in 0..2 {
+            let (c, s) = self.rot[node];
+            for blk in 0..2 {
+                let o = node * 6 + blk * 3;
+                t[(o, o)] = c;
+                t[(o, o + 1)] = -s;
+                t[(o + 1, o)] = s;
+                t[(o + 1, o + 1)] = c;
+                t[(o + 2, o + 2)] = 1.0;
+            }
+        }
+        t
+    }
+
+    /// Gather the element's nodal-frame DOF values from a free-DOF vector.
+    pub fn gather(&self, u: &[f64]) -> Vec12 {
+        let mut d = Vec12::zeros();
+        for (k, slot) in self.dofs.iter().enumerate() {
+            if let Some(i) = slot {
+                d[k] = u[*i];
+            }
+        }
+        d
+    }
+
+    /// Scatter-add a nodal-frame 12-vector into a free-DOF vector.
+    pub fn scatter_add(&self, f: &Vec12, out: &mut [f64]) {
+        for (k, slot) in self.dofs.iter().enumerate() {
+            if let Some(i) = slot {
+                out[*i] += f[k];
+            }
+        }
+    }
+}
+
+/// A point of the deck located on an element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeckPoint {
+    /// Element index.
+    pub element: usize,
+    /// Local coordinate ξ ∈ [0, 1].
+    pub xi: f64,
+}
+
+/// The assembled bridge on its free DOFs.
+#[derive(Debug, Clone)]
+pub struct BridgeModel {
+    /// The validated description it was built from.
+    pub spec: BridgeSpec,
+    /// Nodes along the deck.
+    pub nodes: Vec<Node>,
+    /// Elements in order of arc position.
+    pub elements: Vec<Element>,
+    /// Number of free DOFs.
+    pub n_free: usize,
+    /// For each free DOF: (node, nodal DOF index).
+    pub free_dof_owner: Vec<(usize, usize)>,
+    /// Global stiffness matrix on the free DOFs.
+    pub K: SymBanded,
+    /// Global consistent mass matrix on the free DOFs.
+    pub M: SymBanded,
+    /// Free-DOF ranges of the structurally independent units (one per span for multi-unit).
+    pub units: Vec<Range<usize>>,
+    /// Arc length of one element, m.
+    pub element_arc: f64,
+}
+
+impl BridgeModel {
+    /// Assemble the model. The spec is assumed validated (positive sizes); remaining
+    /// inconsistencies are reported as errors.
+    pub fn build(spec: &BridgeSpec) -> Result<Self> {
+        if spec.spans == 0 || spec.elements_per_span == 0 {
+            return Err(Error::Invalid(
+                "a bridge needs at least one span and one element per span".into(),
+            ));
+        }
+        if spec.layout == Layout::Simple && spec.spans != 1 {
+            return Err(Error::Invalid(format!(
+                "layout `simple` has exactly one span (got spans = {}); use `multi-unit` for a \
+                 chain of simple spans or `continuous`",
+                spec.spans
+            )));
+        }
+        if spec.supports == Supports::FreeMid && spec.layout != Layout::Continuous {
+            return Err(Error::Invalid(
+                "supports `free-mid` needs layout `continuous` (it frees the radial DOF at the \
+                 intermediate supports of a continuous girder)"
+                    .into(),
+            ));
+        }
+        let ne = spec.elements_per_span;
+        let ds = spec.span_length / ne as f64;
+        let align = spec.alignment();
+        let chord = align.chord(ds);
+        let delta = 0.5 * ds * align.curvature();
+        let (sd, cd) = delta.sin_cos();
+
+        // Nodes and restraints.
+        let mut nodes: Vec<Node> = Vec::new();
+        let mut restrained: Vec<[bool; 6]> = Vec::new();
+        let mut span_nodes: Vec<(usize, usize)> = Vec::new(); // first, last node per span
+        let support = |radial: bool| {
+            let mut r = [false; 6];
+            r[dof::T] = true;
+            r[dof::Z] = true;
+            r[dof::RT] = true;
+            r[dof::R] = radial;
+            r
+        };
+        for span in 0..spec.spans {
+            let shared = spec.layout == Layout::Continuous && span > 0;
+            let first = if shared {
+                nodes.len() - 1
+            } else {
+                nodes.push(Node {
+                    s: span as f64 * spec.span_length,
+                    unit: if spec.layout == Layout::MultiUnit {
+                        span
+                    } else {
+                        0
+                    },
+                    dofs: [None; 6],
+                });
+                restrained.push(support(true));
+                nodes.len() - 1
+            };
+            for k in 1..=ne {
+                nodes.push(Node {
+                    s: span as f64 * spec.span_length + k as f64 * ds,
+                    unit: if spec.layout == Layout::MultiUnit {
+                        span
+                    } else {
+                        0
+                    },
+                    dofs: [None; 6],
+                });
+                restrained.push(if k == ne {
+                    let end = span + 1 == spec.spans || spec.layout != Layout::Continuous;
+                    support(end || spec.supports == Supports::Hinged)
+                } else {
+                    [false; 6]
+                });
+            }
+            span_nodes.push((first, nodes.len() - 1));
+        }
+
+        // Free DOF numbering, node after node.
+        let mut n_free = 0;
+        let mut free_dof_owner = Vec::new();
+        for (i, node) in nodes.iter_mut().enumerate() {
+            for k in 0..6 {
+                if !restrained[i][k] {
+                    node.dofs[k] = Some(n_free);
+                    free_dof_owner.push((i, k));
+                    n_free += 1;
+                }
+            }
+        }
+
+        // Elements.
+        let mut elements = Vec::with_capacity(spec.spans * ne);
+        for (span, &(first, _)) in span_nodes.iter().enumerate() {
+            for k in 0..ne {
+                let a = first + k;
+                let b = a + 1;
+                let mut dofs = [None; 12];
+                dofs[..6].copy_from_slice(&nodes[a].dofs);
+                dofs[6..].copy_from_slice(&nodes[b].dofs);
+                elements.push(Element {
+                    nodes: [a, b],
+                    s: [nodes[a].s, nodes[b].s],
+                    length: chord,
+                    span,
+                    dofs,
+                    // node 1: nodal tangent is behind the chord by delta; node 2 ahead.
+                    rot: [(cd, -sd), (cd, sd)],
+                });
+            }
+        }
+
+        // Bandwidth.
+        let mut bw = 0;
+        for e in &elements {
+            let idx: Vec<usize> = e.dofs.iter().flatten().copied().collect();
+            if let (Some(lo), Some(hi)) = (idx.iter().min(), idx.iter().max()) {
+                bw = bw.max(hi - lo);
+            }
+        }
+
+        let section = spec.section();
+        let k_loc = local_stiffness(&section, chord);
+        let m_loc = local_mass(&section, chord);
+        let mut K = SymBanded::zeros(n_free, bw);
+        let mut M = SymBanded::zeros(n_free, bw);
+        for e in &elements {
+            let t = e.transform();
+            let ke = t.transpose() * k_loc * t;
+            let me = t.transpose() * m_loc * t;
+            for a in 0..12 {
+                let Some(ia) = e.dofs[a] else { continue };
+                for b in 0..=a {
+                    let Some(ib) = e.dofs[b] else { continue };
+                    K.add(ia, ib, ke[(a, b)])?;
+                    M.add(ia, ib, me[(a, b)])?;
+                }
+            }
+        }
+
+        // Independent units: contiguous free-DOF ranges.
+        let mut units: Vec<Range<usize>> = Vec::new();
+        let n_units = if spec.layout == Layout::MultiUnit {
+            spec.spans
+        } else {
+            1
+        };
+        for u in 0..n_units {
+            let idx: Vec<usize> = nodes
+                .iter()
+                .filter(|n| n.unit == u)
+                .flat_map(|n| n.dofs.iter().flatten().copied())
+                .collect();
+            let lo = idx.iter().min().copied().unwrap_or(0);
+            let hi = idx.iter().max().map_or(0, |h| h + 1);
+            units.push(lo..hi);
+        }
+
+        Ok(Self {
+            spec: spec.clone(),
+            nodes,
+            elements,
+            n_free,
+            free_dof_owner,
+            K,
+            M,
+            units,
+            element_arc: ds,
+        })
+    }
+
+    /// Locate arc position `s` on the deck, or `None` when off the bridge.
+    pub fn locate(&self, s: f64) -> Option<DeckPoint> {
+        let total = self.spec.total_length();
+        if !(0.0..=total).contains(&s) {
+            return None;
+        }
+        let n = self.elements.len();
+        let e = ((s / self.element_arc).floor() as usize).min(n - 1);
+        let xi = ((s - e as f64 * self.element_arc) / self.element_arc).clamp(0.0, 1.0);
+        Some(DeckPoint { element: e, xi })
+    }
+
+    /// Interpolation rows, in nodal-frame element DOFs, for the vertical displacement at the
+    /// track centre (offset `e`), the lateral displacement at rail-head height and the twist.
+    pub fn rows_at(&self, p: DeckPoint) -> [Vec12; 3] {
+        let el = &self.elements[p.element];
+        let r = point_rows(
+            p.xi,
+            el.length,
+            self.spec.track_eccentricity,
+            self.spec.rail_height,
+        );
+        [
+            el.to_nodal(&r.vertical),
+            el.to_nodal(&r.lateral),
+            el.to_nodal(&r.twist),
+        ]
+    }
+
+    /// Rows for the displacement of the girder axis itself: vertical and radial (no offsets).
+    pub fn axis_rows_at(&self, p: DeckPoint) -> [Vec12; 2] {
+        let el = &self.elements[p.element];
+        let r = point_rows(p.xi, el.length, 0.0, 0.0);
+        [el.to_nodal(&r.vertical), el.to_nodal(&r.lateral)]
+    }
+
+    /// Total mass of the deck from the assembled mass matrix acting on a unit vertical
+    /// translation field (includes the restrained nodes through the element matrices), kg.
+    pub fn total_mass(&self) -> f64 {
+        let section = self.spec.section();
+        let m_loc = local_mass(&section, self.elements[0].length);
+        let mut r = Vec12::zeros();
+        r[2] = 1.0;
+        r[8] = 1.0;
+        let per = (r.transpose() * m_loc * r)[(0, 0)];
+        per * self.elements.len() as f64
+    }
+
+    /// Midspan arc positions of every span, m.
+    pub fn midspans(&self) -> Vec<f64> {
+        (0..self.spec.spans)
+            .map(|k| (k as f64 + 0.5) * self.spec.span_length)
+            .collect()
+    }
+}

@@ -1,0 +1,42 @@
+//! # vbisweep
+//!
+//! A parallel parametric-sweep engine for the dynamic interaction of high-speed trains and
+//! horizontally curved railway bridges, after the seed paper "Dynamic response of high speed
+//! vehicles and sustaining curved bridges under conditions of resonance" (`[seed]`).
+//!
+//! ## Module map
+//!
+//! | module | what |
+//! |---|---|
+//! | [`units`] | SI policy and the only unit conversions |
+//! | [`math`] | banded symmetric matrices, banded Cholesky, dense eigen (faer) |
+//! | [`bridge`] | curved deck of 3D frame elements, supports, Rayleigh damping, modes |
+//! | [`analytical`] | closed forms: beam frequencies, moving loads, critical speeds (Eqs. 17-24) |
+//! | [`vehicle`] | trains of axles, Eurocode HSLM-A trains |
+//! | [`solver`] | Newmark time integration, moving-force trains on the modal or FE bridge |
+//! | [`scenario`] | TOML scenario files, `--set` overrides, validation |
+//! | [`cli`] | the `vbisweep` command line |
+//!
+//! ## Units
+//!
+//! SI `f64` everywhere inside (m, s, kg, N, Pa, rad). Unit suffixes appear only at the boundary
+//! (`speed_kmh`, `span_length_m` in scenario files, column names with units in outputs).
+//! Frequencies are Hz when named `_hz`, rad/s otherwise.
+//!
+//! ## References
+//!
+//! * `[seed]` — the source paper (shared/seed), equation numbers as printed there.
+//! * `physics.md` — the project's formulation notes (shared/design/physics.md), cited by section.
+//! * `[YYH97]` — Yang, Yau & Hsu (1997), vibration of simple beams due to trains moving at high
+//!   speeds, Eng. Struct. 19(11).
+
+pub mod analytical;
+pub mod bridge;
+pub mod cli;
+pub mod error;
+pub mod math;
+pub mod scenario;
+pub mod units;
+pub mod vehicle;
+
+pub use error::{Error, Result};

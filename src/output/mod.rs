@@ -1,0 +1,1044 @@
+//! Tidy columnar tables, written to and read from Parquet files atomically.
+//!
+//! A [`Table`] is a list of named, equally long, non-nullable columns ([`ColumnData`]). Tables
+//! are written with [`write_table`] (one row group) or streamed with [`TableWriter`] (one row
+//! group per [`TableWriter::write`] call) and read back with [`read_table`].
+//!
+//! Every file is first written under a temporary name in the target directory (ending in
+//! [`TEMP_SUFFIX`]), fsynced, and then renamed onto the target path, so a reader never sees a
+//! half-written file. Identical tables and metadata give byte-identical files: no timestamps
+//! are stored and the writer properties are fixed.
+//!
+//! String key-value metadata goes into the Parquet footer (`key_value_metadata`, readable by
+//! pyarrow as `pq.read_metadata(path).metadata`). The Arrow writer adds its own
+//! [`ARROW_SCHEMA_KEY`] entry, which [`read_table`] does not return.
+
+use std::collections::HashSet;
+use std::fs::{self, File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use arrow::array::{
+    Array, ArrayRef, AsArray, BooleanArray, Float64Array, Int64Array, StringArray, UInt64Array,
+};
+use arrow::datatypes::{DataType, Field, Float64Type, Int64Type, Schema, SchemaRef, UInt64Type};
+use arrow::record_batch::RecordBatch;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::{EnabledStatistics, WriterProperties, WriterVersion};
+
+use crate::error::{Error, Result};
+
+/// Suffix of every temporary file written by this module; a directory scan can recognise
+/// leftovers of a crashed process by it (and ignore or delete them).
+pub const TEMP_SUFFIX: &str = ".tmp";
+
+/// Footer metadata key under which the Arrow writer stores the serialized Arrow schema. It is
+/// reserved: it may not be passed as user metadata and [`read_table`] does not return it.
+pub const ARROW_SCHEMA_KEY: &str = parquet::arrow::ARROW_SCHEMA_META_KEY;
+
+/// The values of one column. Every variant is non-nullable.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnData {
+    /// 64-bit floats (Arrow `Float64`); NaN is stored as NaN.
+    F64(Vec<f64>),
+    /// Signed 64-bit integers (Arrow `Int64`).
+    I64(Vec<i64>),
+    /// Unsigned 64-bit integers (Arrow `UInt64`).
+    U64(Vec<u64>),
+    /// UTF-8 strings (Arrow `Utf8`).
+    Str(Vec<String>),
+    /// Booleans (Arrow `Boolean`).
+    Bool(Vec<bool>),
+}
+
+impl ColumnData {
+    /// Number of values.
+    pub fn len(&self) -> usize {
+        match self {
+            ColumnData::F64(v) => v.len(),
+            ColumnData::I64(v) => v.len(),
+            ColumnData::U64(v) => v.len(),
+            ColumnData::Str(v) => v.len(),
+            ColumnData::Bool(v) => v.len(),
+        }
+    }
+
+    /// True if the column has no values.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Short name of the value type (`f64`, `i64`, `u64`, `str`, `bool`), for messages.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ColumnData::F64(_) => "f64",
+            ColumnData::I64(_) => "i64",
+            ColumnData::U64(_) => "u64",
+            ColumnData::Str(_) => "str",
+            ColumnData::Bool(_) => "bool",
+        }
+    }
+
+    /// An empty column of the same type.
+    fn empty_like(&self) -> ColumnData {
+        match self {
+            ColumnData::F64(_) => ColumnData::F64(Vec::new()),
+            ColumnData::I64(_) => ColumnData::I64(Vec::new()),
+            ColumnData::U64(_) => ColumnData::U64(Vec::new()),
+            ColumnData::Str(_) => ColumnData::Str(Vec::new()),
+            ColumnData::Bool(_) => ColumnData::Bool(Vec::new()),
+        }
+    }
+
+    /// Appends `other` (same variant, checked by the caller); returns false on a type mismatch.
+    fn extend_from(&mut self, other: &ColumnData) -> bool {
+        match (self, other) {
+            (ColumnData::F64(a), ColumnData::F64(b)) => a.extend_from_slice(b),
+            (ColumnData::I64(a), ColumnData::I64(b)) => a.extend_from_slice(b),
+            (ColumnData::U64(a), ColumnData::U64(b)) => a.extend_from_slice(b),
+            (ColumnData::Str(a), ColumnData::Str(b)) => a.extend_from_slice(b),
+            (ColumnData::Bool(a), ColumnData::Bool(b)) => a.extend_from_slice(b),
+            _ => return false,
+        }
+        true
+    }
+
+    /// Values at positions `idx`, in that order; out-of-range positions are skipped.
+    fn take(&self, idx: &[usize]) -> ColumnData {
+        fn pick<T: Clone>(v: &[T], idx: &[usize]) -> Vec<T> {
+            idx.iter().filter_map(|&i| v.get(i).cloned()).collect()
+        }
+        match self {
+            ColumnData::F64(v) => ColumnData::F64(pick(v, idx)),
+            ColumnData::I64(v) => ColumnData::I64(pick(v, idx)),
+            ColumnData::U64(v) => ColumnData::U64(pick(v, idx)),
+            ColumnData::Str(v) => ColumnData::Str(pick(v, idx)),
+            ColumnData::Bool(v) => ColumnData::Bool(pick(v, idx)),
+        }
+    }
+
+    /// Arrow type of the column.
+    fn arrow_type(&self) -> DataType {
+        match self {
+            ColumnData::F64(_) => DataType::Float64,
+            ColumnData::I64(_) => DataType::Int64,
+            ColumnData::U64(_) => DataType::UInt64,
+            ColumnData::Str(_) => DataType::Utf8,
+            ColumnData::Bool(_) => DataType::Boolean,
+        }
+    }
+
+    /// Arrow array holding a copy of the values.
+    fn to_arrow(&self) -> ArrayRef {
+        match self {
+            ColumnData::F64(v) => Arc::new(Float64Array::from(v.clone())),
+            ColumnData::I64(v) => Arc::new(Int64Array::from(v.clone())),
+            ColumnData::U64(v) => Arc::new(UInt64Array::from(v.clone())),
+            ColumnData::Str(v) => Arc::new(StringArray::from_iter_values(v.iter())),
+            ColumnData::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
+        }
+    }
+
+    /// Empty column for an Arrow type, or `None` if the type is not supported.
+    fn empty_for(dt: &DataType) -> Option<ColumnData> {
+        Some(match dt {
+            DataType::Float64 => ColumnData::F64(Vec::new()),
+            DataType::Int64 => ColumnData::I64(Vec::new()),
+            DataType::UInt64 => ColumnData::U64(Vec::new()),
+            DataType::Utf8 | DataType::LargeUtf8 | DataType::Utf8View => {
+                ColumnData::Str(Vec::new())
+            }
+            DataType::Boolean => ColumnData::Bool(Vec::new()),
+            _ => return None,
+        })
+    }
+
+    /// Appends the values of an Arrow array; returns false if its type does not match.
+    fn extend_from_arrow(&mut self, a: &dyn Array) -> bool {
+        match self {
+            ColumnData::F64(v) => match a.as_primitive_opt::<Float64Type>() {
+                Some(p) => v.extend_from_slice(p.values()),
+                None => return false,
+            },
+            ColumnData::I64(v) => match a.as_primitive_opt::<Int64Type>() {
+                Some(p) => v.extend_from_slice(p.values()),
+                None => return false,
+            },
+            ColumnData::U64(v) => match a.as_primitive_opt::<UInt64Type>() {
+                Some(p) => v.extend_from_slice(p.values()),
+                None => return false,
+            },
+            ColumnData::Bool(v) => match a.as_boolean_opt() {
+                Some(b) => v.extend(b.values().iter()),
+                None => return false,
+            },
+            ColumnData::Str(v) => {
+                if let Some(s) = a.as_string_opt::<i32>() {
+                    v.extend((0..s.len()).map(|i| s.value(i).to_owned()));
+                } else if let Some(s) = a.as_string_opt::<i64>() {
+                    v.extend((0..s.len()).map(|i| s.value(i).to_owned()));
+                } else if let Some(s) = a.as_string_view_opt() {
+                    v.extend((0..s.len()).map(|i| s.value(i).to_owned()));
+                } else {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+impl From<Vec<f64>> for ColumnData {
+    fn from(v: Vec<f64>) -> Self {
+        ColumnData::F64(v)
+    }
+}
+
+impl From<Vec<i64>> for ColumnData {
+    fn from(v: Vec<i64>) -> Self {
+        ColumnData::I64(v)
+    }
+}
+
+impl From<Vec<u64>> for ColumnData {
+    fn from(v: Vec<u64>) -> Self {
+        ColumnData::U64(v)
+    }
+}
+
+impl From<Vec<String>> for ColumnData {
+    fn from(v: Vec<String>) -> Self {
+        ColumnData::Str(v)
+    }
+}
+
+impl From<Vec<bool>> for ColumnData {
+    fn from(v: Vec<bool>) -> Self {
+        ColumnData::Bool(v)
+    }
+}
+
+/// One named column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    /// Column name (unique within a table).
+    pub name: String,
+    /// The values.
+    pub data: ColumnData,
+}
+
+/// A tidy table: named columns, all of the same length. The invariant is checked when the
+/// table is written or concatenated.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    /// The columns, in file order.
+    pub columns: Vec<Column>,
+}
+
+impl Table {
+    /// An empty table with no columns.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a column.
+    pub fn push(&mut self, name: impl Into<String>, data: ColumnData) {
+        self.columns.push(Column {
+            name: name.into(),
+            data,
+        });
+    }
+
+    /// Appends a column and returns the table, for chaining.
+    pub fn with(mut self, name: impl Into<String>, data: ColumnData) -> Self {
+        self.push(name, data);
+        self
+    }
+
+    /// Number of rows (length of the first column; 0 without columns).
+    pub fn num_rows(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.data.len())
+    }
+
+    /// The column called `name`, if any.
+    pub fn column(&self, name: &str) -> Option<&ColumnData> {
+        self.columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| &c.data)
+    }
+
+    /// Names of the columns, in order.
+    pub fn column_names(&self) -> Vec<&str> {
+        self.columns.iter().map(|c| c.name.as_str()).collect()
+    }
+
+    /// Checks that names are unique and all columns have the same length.
+    fn check(&self) -> std::result::Result<(), String> {
+        let mut seen = HashSet::new();
+        let n = self.num_rows();
+        for c in &self.columns {
+            if !seen.insert(c.name.as_str()) {
+                return Err(format!("column `{}` appears more than once", c.name));
+            }
+            if c.data.len() != n {
+                return Err(format!(
+                    "column `{}` has {} rows but column `{}` has {n}",
+                    c.name,
+                    c.data.len(),
+                    self.columns.first().map_or("", |f| f.name.as_str())
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Concatenates tables row-wise. All parts must have the same column names, order and
+    /// types; the error names the first differing column. No parts give an empty table.
+    pub fn concat(parts: &[Table]) -> Result<Table> {
+        let Some(first) = parts.first() else {
+            return Ok(Table::new());
+        };
+        let mut out = Table {
+            columns: first
+                .columns
+                .iter()
+                .map(|c| Column {
+                    name: c.name.clone(),
+                    data: c.data.empty_like(),
+                })
+                .collect(),
+        };
+        for (i, part) in parts.iter().enumerate() {
+            part.check()
+                .map_err(|m| Error::Invalid(format!("concat: part {i}: {m}")))?;
+            if let Some(m) = schema_difference(first, part) {
+                return Err(Error::Invalid(format!(
+                    "concat: part {i} differs from part 0: {m}"
+                )));
+            }
+            for (o, c) in out.columns.iter_mut().zip(&part.columns) {
+                if !o.data.extend_from(&c.data) {
+                    return Err(Error::Invalid(format!(
+                        "concat: part {i}: column `{}` has the wrong type",
+                        c.name
+                    )));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Rows `i` with `keep[i] == true`; rows past the end of `keep` are dropped.
+    pub fn filter_rows(&self, keep: &[bool]) -> Table {
+        let idx: Vec<usize> = keep
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &k)| k.then_some(i))
+            .collect();
+        self.take_rows(&idx)
+    }
+
+    /// Rows at positions `idx`, in that order (repeats allowed); out-of-range positions are
+    /// skipped.
+    pub fn take_rows(&self, idx: &[usize]) -> Table {
+        Table {
+            columns: self
+                .columns
+                .iter()
+                .map(|c| Column {
+                    name: c.name.clone(),
+                    data: c.data.take(idx),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// First difference in column names/types between `a` (expected) and `b` (found).
+fn schema_difference(a: &Table, b: &Table) -> Option<String> {
+    for (i, (ca, cb)) in a.columns.iter().zip(&b.columns).enumerate() {
+        if ca.name != cb.name {
+            return Some(format!(
+                "column {i} is `{}`, expected `{}`",
+                cb.name, ca.name
+            ));
+        }
+        if ca.data.type_name() != cb.data.type_name() {
+            return Some(format!(
+                "column `{}` has type {}, expected {}",
+                cb.name,
+                cb.data.type_name(),
+                ca.data.type_name()
+            ));
+        }
+    }
+    if let Some(extra) = b.columns.get(a.columns.len()) {
+        return Some(format!("unexpected extra column `{}`", extra.name));
+    }
+    if let Some(missing) = a.columns.get(b.columns.len()) {
+        return Some(format!("column `{}` is missing", missing.name));
+    }
+    None
+}
+
+/// Arrow schema of a table (non-nullable fields).
+fn arrow_schema(t: &Table) -> SchemaRef {
+    Arc::new(Schema::new(
+        t.columns
+            .iter()
+            .map(|c| Field::new(c.name.clone(), c.data.arrow_type(), false))
+            .collect::<Vec<_>>(),
+    ))
+}
+
+/// Converts a (checked) table into a record batch.
+fn to_batch(path: &Path, schema: &SchemaRef, t: &Table) -> Result<RecordBatch> {
+    for c in &t.columns {
+        if let ColumnData::Str(v) = &c.data {
+            let bytes: usize = v.iter().map(String::len).sum();
+            if i32::try_from(bytes).is_err() {
+                return Err(Error::output(
+                    path,
+                    format!(
+                        "column `{}` holds {bytes} bytes of text, more than one write can take; \
+                         split the table",
+                        c.name
+                    ),
+                ));
+            }
+        }
+    }
+    let arrays: Vec<ArrayRef> = t.columns.iter().map(|c| c.data.to_arrow()).collect();
+    RecordBatch::try_new(Arc::clone(schema), arrays)
+        .map_err(|e| Error::output(path, format!("cannot build record batch: {e}")))
+}
+
+/// The fixed writer properties: deterministic output, snappy, user metadata in the footer.
+fn writer_properties(metadata: &[(String, String)]) -> WriterProperties {
+    let kv: Vec<KeyValue> = metadata
+        .iter()
+        .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+        .collect();
+    WriterProperties::builder()
+        .set_writer_version(WriterVersion::PARQUET_1_0)
+        .set_compression(Compression::SNAPPY)
+        .set_dictionary_enabled(true)
+        .set_statistics_enabled(EnabledStatistics::Page)
+        .set_max_row_group_row_count(None)
+        .set_max_row_group_bytes(None)
+        .set_key_value_metadata(if kv.is_empty() { None } else { Some(kv) })
+        .build()
+}
+
+/// Counter making temporary names unique within this process.
+static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// A temporary file next to its target; removed on drop unless committed.
+#[derive(Debug)]
+struct TempFile {
+    /// Final path.
+    target: PathBuf,
+    /// Temporary path (same directory, ends in [`TEMP_SUFFIX`]).
+    tmp: PathBuf,
+    /// False once renamed onto `target`.
+    armed: bool,
+}
+
+impl TempFile {
+    /// Creates a fresh temporary file for `target` (never an existing one).
+    fn create(target: &Path) -> Result<(TempFile, File)> {
+        let name = target
+            .file_name()
+            .ok_or_else(|| Error::output(target, "path has no file name"))?
+            .to_string_lossy()
+            .into_owned();
+        let dir = parent_dir(target);
+        loop {
+            let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+            let tmp = dir.join(format!("{name}.{}.{n}{TEMP_SUFFIX}", std::process::id()));
+            match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+                Ok(file) => {
+                    let guard = TempFile {
+                        target: target.to_path_buf(),
+                        tmp,
+                        armed: true,
+                    };
+                    return Ok((guard, file));
+                }
+                // A leftover of an earlier process with the same pid: try the next number.
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => return Err(Error::io(&tmp, e)),
+            }
+        }
+    }
+
+    /// Fsyncs `file`, closes it and renames the temporary file onto the target.
+    fn commit(mut self, file: File) -> Result<()> {
+        file.sync_all().map_err(|e| Error::io(&self.tmp, e))?;
+        drop(file);
+        fs::rename(&self.tmp, &self.target).map_err(|e| {
+            Error::output(
+                &self.target,
+                format!("cannot rename {} into place: {e}", self.tmp.display()),
+            )
+        })?;
+        self.armed = false;
+        // Make the rename durable; not every file system supports syncing a directory, and
+        // the data itself is already safe, so a failure here is not an error.
+        if let Ok(d) = File::open(parent_dir(&self.target)) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if self.armed {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Directory holding `path` (`.` for a bare file name).
+fn parent_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Streaming Parquet writer: one row group per [`write`](Self::write) call. The schema is
+/// taken from the first table written. The file appears under its path only after
+/// [`finish`](Self::finish) (written to a temporary name in the same directory, fsynced, then
+/// renamed); dropping the writer without finishing removes the temporary file.
+#[derive(Debug)]
+pub struct TableWriter {
+    /// Open temporary file, until the first write hands it to `writer`.
+    file: Option<File>,
+    /// Parquet writer, from the first write on.
+    writer: Option<ArrowWriter<File>>,
+    /// Arrow schema of the first table.
+    schema: Option<SchemaRef>,
+    /// Column names and types of the first table (no rows), for mismatch messages.
+    template: Table,
+    /// Footer key-value metadata.
+    metadata: Vec<(String, String)>,
+    /// Temporary-file guard; declared last so the file is closed before it is removed.
+    temp: TempFile,
+}
+
+impl TableWriter {
+    /// Starts writing `path` with footer key-value `metadata` (kept in the given order). The
+    /// key [`ARROW_SCHEMA_KEY`] is reserved.
+    pub fn create(path: &Path, metadata: &[(String, String)]) -> Result<Self> {
+        if let Some((k, _)) = metadata.iter().find(|(k, _)| k == ARROW_SCHEMA_KEY) {
+            return Err(Error::output(
+                path,
+                format!("metadata key `{k}` is reserved for the Arrow schema"),
+            ));
+        }
+        let (temp, file) = TempFile::create(path)?;
+        Ok(TableWriter {
+            file: Some(file),
+            writer: None,
+            schema: None,
+            template: Table::new(),
+            metadata: metadata.to_vec(),
+            temp,
+        })
+    }
+
+    /// Final path of the file.
+    fn path(&self) -> &Path {
+        &self.temp.target
+    }
+
+    /// Writes `t` as one row group (an empty table writes no row group, but its schema
+    /// counts). Every table must have the same column names, order and types as the first;
+    /// the error names the first differing column.
+    pub fn write(&mut self, t: &Table) -> Result<()> {
+        t.check().map_err(|m| Error::output(self.path(), m))?;
+        if self.writer.is_none() {
+            if t.columns.is_empty() {
+                return Err(Error::output(
+                    self.path(),
+                    "cannot write a table with no columns",
+                ));
+            }
+            let file = self.file.take().ok_or_else(|| {
+                Error::output(self.path(), "writer is unusable after an earlier error")
+            })?;
+            let schema = arrow_schema(t);
+            let writer = ArrowWriter::try_new(
+                file,
+                Arc::clone(&schema),
+                Some(writer_properties(&self.metadata)),
+            )
+            .map_err(|e| Error::output(self.path(), format!("cannot start Parquet file: {e}")))?;
+            self.writer = Some(writer);
+            self.schema = Some(schema);
+            self.template = t.take_rows(&[]);
+        } else if let Some(m) = schema_difference(&self.template, t) {
+            return Err(Error::output(
+                self.path(),
+                format!("table does not match the schema of the first table written: {m}"),
+            ));
+        }
+        let (Some(writer), Some(schema)) = (self.writer.as_mut(), self.schema.as_ref()) else {
+            return Err(Error::output(self.path(), "writer is not initialised"));
+        };
+        let batch = to_batch(&self.temp.target, schema, t)?;
+        writer
+            .write(&batch)
+            .and_then(|()| writer.flush())
+            .map_err(|e| Error::output(&self.temp.target, format!("cannot write row group: {e}")))
+    }
+
+    /// Writes the footer, fsyncs and renames the file into place.
+    pub fn finish(self) -> Result<()> {
+        let TableWriter { writer, temp, .. } = self;
+        let Some(writer) = writer else {
+            return Err(Error::output(
+                &temp.target,
+                "no table was written, so the schema is unknown",
+            ));
+        };
+        let file = writer
+            .into_inner()
+            .map_err(|e| Error::output(&temp.target, format!("cannot finish Parquet file: {e}")))?;
+        temp.commit(file)
+    }
+}
+
+/// Writes `t` to `path` atomically as one row group, with footer key-value `metadata`. An
+/// empty table (columns but no rows) writes just the schema.
+pub fn write_table(path: &Path, t: &Table, metadata: &[(String, String)]) -> Result<()> {
+    let mut w = TableWriter::create(path, metadata)?;
+    w.write(t)?;
+    w.finish()
+}
+
+/// Opens a Parquet file for reading with the Arrow reader.
+fn open_reader(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>> {
+    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    ParquetRecordBatchReaderBuilder::try_new(file)
+        .map_err(|e| Error::output(path, format!("not a readable Parquet file: {e}")))
+}
+
+/// Reads the whole file at `path` (all row groups) and its footer key-value metadata
+/// (without the [`ARROW_SCHEMA_KEY`] entry; a key without value reads as an empty string).
+pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
+    let builder = open_reader(path)?;
+    let metadata: Vec<(String, String)> = builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .filter(|kv| kv.key != ARROW_SCHEMA_KEY)
+                .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut table = Table::new();
+    for f in builder.schema().fields() {
+        let data = ColumnData::empty_for(f.data_type()).ok_or_else(|| {
+            Error::output(
+                path,
+                format!(
+                    "column `{}` has unsupported type {}",
+                    f.name(),
+                    f.data_type()
+                ),
+            )
+        })?;
+        table.push(f.name().clone(), data);
+    }
+    let reader = builder
+        .build()
+        .map_err(|e| Error::output(path, format!("cannot read: {e}")))?;
+    for batch in reader {
+        let batch = batch.map_err(|e| Error::output(path, format!("cannot read: {e}")))?;
+        for (c, a) in table.columns.iter_mut().zip(batch.columns()) {
+            if a.null_count() > 0 {
+                return Err(Error::output(
+                    path,
+                    format!("column `{}` contains nulls", c.name),
+                ));
+            }
+            if !c.data.extend_from_arrow(a.as_ref()) {
+                return Err(Error::output(
+                    path,
+                    format!("column `{}` has unexpected type {}", c.name, a.data_type()),
+                ));
+            }
+        }
+    }
+    Ok((table, metadata))
+}
+
+/// Column names of the Parquet file at `path`, in order (reads only the footer).
+pub fn read_column_names(path: &Path) -> Result<Vec<String>> {
+    let builder = open_reader(path)?;
+    Ok(builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect())
+}
+
+/// Writes `value` as pretty-printed JSON (with a final newline) to `path` atomically:
+/// temporary file, fsync, rename.
+pub fn write_json_atomic(path: &Path, value: &serde_json::Value) -> Result<()> {
+    let mut text = serde_json::to_vec_pretty(value)
+        .map_err(|e| Error::output(path, format!("cannot serialize JSON: {e}")))?;
+    text.push(b'\n');
+    let (temp, mut file) = TempFile::create(path)?;
+    file.write_all(&text).map_err(|e| Error::io(&temp.tmp, e))?;
+    temp.commit(file)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+mod tests {
+    use super::*;
+
+    fn s(v: &[&str]) -> ColumnData {
+        ColumnData::Str(v.iter().map(|x| x.to_string()).collect())
+    }
+
+    fn md(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
+        pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
+    }
+
+    /// Table equality that treats NaN as equal to NaN (bitwise f64 comparison).
+    fn same(a: &Table, b: &Table) -> bool {
+        a.columns.len() == b.columns.len()
+            && a.columns.iter().zip(&b.columns).all(|(x, y)| {
+                x.name == y.name
+                    && match (&x.data, &y.data) {
+                        (ColumnData::F64(p), ColumnData::F64(q)) => {
+                            p.len() == q.len()
+                                && p.iter().zip(q).all(|(u, v)| u.to_bits() == v.to_bits())
+                        }
+                        (p, q) => p == q,
+                    }
+            })
+    }
+
+    fn sample() -> Table {
+        Table::new()
+            .with(
+                "x",
+                ColumnData::F64(vec![1.5, f64::NAN, -0.0, f64::INFINITY, 1e-300]),
+            )
+            .with("i", ColumnData::I64(vec![i64::MIN, -1, 0, 1, i64::MAX]))
+            .with("u", ColumnData::U64(vec![0, 1, 2, u64::MAX, 1 << 63]))
+            .with("s", s(&["", "abc", "Größe ζ 曲線橋 🚄", "", "x\ny"]))
+            .with("b", ColumnData::Bool(vec![true, false, false, true, true]))
+    }
+
+    fn files_in(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn round_trip_all_types() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.parquet");
+        let t = sample();
+        write_table(&p, &t, &[]).unwrap();
+        let (back, meta) = read_table(&p).unwrap();
+        assert!(same(&t, &back), "{back:?}");
+        assert!(meta.is_empty());
+        match back.column("x").unwrap() {
+            ColumnData::F64(v) => assert!(v[1].is_nan() && v[2].is_sign_negative()),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(read_column_names(&p).unwrap(), ["x", "i", "u", "s", "b"]);
+        assert_eq!(files_in(dir.path()), ["t.parquet"]);
+    }
+
+    #[test]
+    fn empty_table_writes_schema() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("e.parquet");
+        let t = sample().take_rows(&[]);
+        assert_eq!(t.num_rows(), 0);
+        write_table(&p, &t, &md(&[("k", "v")])).unwrap();
+        let (back, meta) = read_table(&p).unwrap();
+        assert_eq!(back, t);
+        assert_eq!(meta, md(&[("k", "v")]));
+    }
+
+    #[test]
+    fn streaming_row_groups_equal_concat() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("s.parquet");
+        let parts = vec![
+            sample(),
+            sample().take_rows(&[4, 0]),
+            sample().take_rows(&[]),
+            sample().filter_rows(&[false, true, true]),
+        ];
+        let mut w = TableWriter::create(&p, &md(&[("run", "7")])).unwrap();
+        for t in &parts {
+            w.write(t).unwrap();
+        }
+        assert!(!p.exists(), "file must not appear before finish");
+        w.finish().unwrap();
+        let (back, meta) = read_table(&p).unwrap();
+        assert!(same(&back, &Table::concat(&parts).unwrap()));
+        assert_eq!(back.num_rows(), 9);
+        assert_eq!(meta, md(&[("run", "7")]));
+        // One row group per non-empty write.
+        let f = File::open(&p).unwrap();
+        let b = ParquetRecordBatchReaderBuilder::try_new(f).unwrap();
+        let sizes: Vec<i64> = b
+            .metadata()
+            .row_groups()
+            .iter()
+            .map(|g| g.num_rows())
+            .collect();
+        assert_eq!(sizes, [5, 2, 2]);
+        assert_eq!(files_in(dir.path()), ["s.parquet"]);
+    }
+
+    #[test]
+    fn large_write_is_one_row_group() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("big.parquet");
+        let n = 1_100_000usize; // more than the library's default row-group limit
+        let t = Table::new().with("k", ColumnData::U64((0..n as u64).collect()));
+        write_table(&p, &t, &[]).unwrap();
+        let b = ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap();
+        assert_eq!(b.metadata().num_row_groups(), 1);
+        assert_eq!(read_table(&p).unwrap().0, t);
+    }
+
+    #[test]
+    fn metadata_round_trip_and_reserved_key() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("m.parquet");
+        let meta = md(&[
+            ("vbisweep.version", "0.1.0"),
+            ("config", "{\"a\": [1, 2]}"),
+            ("empty", ""),
+            ("ünï", "ζ"),
+        ]);
+        write_table(&p, &sample(), &meta).unwrap();
+        assert_eq!(read_table(&p).unwrap().1, meta);
+        // The Arrow writer's own key is in the footer, but not returned.
+        let b = ParquetRecordBatchReaderBuilder::try_new(File::open(&p).unwrap()).unwrap();
+        let kv = b.metadata().file_metadata().key_value_metadata().unwrap();
+        assert!(kv.iter().any(|k| k.key == ARROW_SCHEMA_KEY));
+        let e = write_table(&p, &sample(), &md(&[(ARROW_SCHEMA_KEY, "x")])).unwrap_err();
+        assert!(e.to_string().contains("reserved"), "{e}");
+    }
+
+    #[test]
+    fn identical_input_gives_identical_bytes() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.parquet");
+        let b = dir.path().join("b.parquet");
+        let meta = md(&[("k", "v"), ("k2", "v2")]);
+        write_table(&a, &sample(), &meta).unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1100));
+        write_table(&b, &sample(), &meta).unwrap();
+        assert_eq!(fs::read(&a).unwrap(), fs::read(&b).unwrap());
+        // Streaming writes are deterministic too.
+        for p in [&a, &b] {
+            let mut w = TableWriter::create(p, &meta).unwrap();
+            w.write(&sample()).unwrap();
+            w.write(&sample()).unwrap();
+            w.finish().unwrap();
+        }
+        assert_eq!(fs::read(&a).unwrap(), fs::read(&b).unwrap());
+    }
+
+    #[test]
+    fn schema_mismatch_names_column() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.parquet");
+        let mut w = TableWriter::create(&p, &[]).unwrap();
+        w.write(&sample()).unwrap();
+        let mut bad = sample();
+        bad.columns[2].data = ColumnData::I64(vec![0; 5]);
+        let e = w.write(&bad).unwrap_err().to_string();
+        assert!(e.contains("`u`") && e.contains("x.parquet"), "{e}");
+        let mut renamed = sample();
+        renamed.columns[1].name = "j".into();
+        let e = w.write(&renamed).unwrap_err().to_string();
+        assert!(e.contains("`j`"), "{e}");
+        let mut short = sample();
+        short.columns.pop();
+        let e = w.write(&short).unwrap_err().to_string();
+        assert!(e.contains("`b`"), "{e}");
+        let mut ragged = sample();
+        ragged.columns[3].data = s(&["a"]);
+        let e = w.write(&ragged).unwrap_err().to_string();
+        assert!(e.contains("`s`"), "{e}");
+        // The writer stays usable after a rejected table.
+        w.write(&sample()).unwrap();
+        w.finish().unwrap();
+        assert_eq!(read_table(&p).unwrap().0.num_rows(), 10);
+    }
+
+    #[test]
+    fn dropped_writer_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("d.parquet");
+        let w = TableWriter::create(&p, &[]).unwrap();
+        assert_eq!(files_in(dir.path()).len(), 1);
+        assert!(files_in(dir.path())[0].ends_with(TEMP_SUFFIX));
+        drop(w);
+        let mut w = TableWriter::create(&p, &[]).unwrap();
+        w.write(&sample()).unwrap();
+        drop(w);
+        assert!(files_in(dir.path()).is_empty());
+        // Finishing without any write is an error and also leaves nothing.
+        let w = TableWriter::create(&p, &[]).unwrap();
+        let e = w.finish().unwrap_err().to_string();
+        assert!(e.contains("d.parquet"), "{e}");
+        assert!(files_in(dir.path()).is_empty());
+    }
+
+    #[test]
+    fn overwrite_replaces_file_and_temp_names_are_unique() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("o.parquet");
+        write_table(&p, &sample(), &[]).unwrap();
+        let small = sample().take_rows(&[1]);
+        write_table(&p, &small, &[]).unwrap();
+        assert!(same(&read_table(&p).unwrap().0, &small));
+        let a = TableWriter::create(&p, &[]).unwrap();
+        let b = TableWriter::create(&p, &[]).unwrap();
+        assert_ne!(a.temp.tmp, b.temp.tmp);
+        let name = a
+            .temp
+            .tmp
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        assert!(name.contains(&std::process::id().to_string()) && name.ends_with(".tmp"));
+    }
+
+    #[test]
+    fn parallel_writers_to_same_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("par.parquet");
+        std::thread::scope(|sc| {
+            for k in 0..4u64 {
+                let p = &p;
+                sc.spawn(move || {
+                    let t = Table::new().with("k", ColumnData::U64(vec![k; 100]));
+                    write_table(p, &t, &[]).unwrap();
+                });
+            }
+        });
+        assert_eq!(read_table(&p).unwrap().0.num_rows(), 100);
+        assert_eq!(files_in(dir.path()), ["par.parquet"]);
+    }
+
+    #[test]
+    fn errors_name_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = dir.path().join("nope.parquet");
+        let e = read_table(&missing).unwrap_err().to_string();
+        assert!(e.contains("nope.parquet"), "{e}");
+        let junk = dir.path().join("junk.parquet");
+        fs::write(&junk, b"not parquet").unwrap();
+        let e = read_column_names(&junk).unwrap_err().to_string();
+        assert!(e.contains("junk.parquet") && e.contains("Parquet"), "{e}");
+        let nodir = dir.path().join("no/such/dir/t.parquet");
+        let e = write_table(&nodir, &sample(), &[]).unwrap_err().to_string();
+        assert!(e.contains("no/such/dir"), "{e}");
+        let e = write_table(&missing, &Table::new(), &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no columns"), "{e}");
+        let dup = Table::new()
+            .with("a", ColumnData::Bool(vec![]))
+            .with("a", ColumnData::Bool(vec![]));
+        let e = write_table(&missing, &dup, &[]).unwrap_err().to_string();
+        assert!(e.contains("more than once"), "{e}");
+        assert_eq!(files_in(dir.path()), ["junk.parquet"]);
+    }
+
+    #[test]
+    fn json_atomic() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("summary.json");
+        let v = serde_json::json!({"jobs": 3, "name": "ζ", "nan": null});
+        write_json_atomic(&p, &v).unwrap();
+        let text = fs::read_to_string(&p).unwrap();
+        assert!(
+            text.contains("\n  \"jobs\": 3") && text.ends_with("}\n"),
+            "{text}"
+        );
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, v);
+        assert_eq!(files_in(dir.path()), ["summary.json"]);
+        let e = write_json_atomic(&dir.path().join("x/y.json"), &v).unwrap_err();
+        assert!(e.to_string().contains("x/y.json"), "{e}");
+    }
+
+    #[test]
+    fn concat_filter_take() {
+        let a = Table::new()
+            .with("n", ColumnData::I64(vec![1, 2]))
+            .with("s", s(&["a", "b"]));
+        let b = Table::new()
+            .with("n", ColumnData::I64(vec![3]))
+            .with("s", s(&["c"]));
+        let c = Table::concat(&[a.clone(), b.clone()]).unwrap();
+        assert_eq!(c.num_rows(), 3);
+        assert_eq!(c.column("n"), Some(&ColumnData::I64(vec![1, 2, 3])));
+        assert_eq!(c.column("zzz"), None);
+        assert_eq!(Table::concat(&[]).unwrap(), Table::new());
+        assert_eq!(Table::concat(std::slice::from_ref(&a)).unwrap(), a);
+
+        let wrong_type = Table::new()
+            .with("n", ColumnData::F64(vec![3.0]))
+            .with("s", s(&["c"]));
+        let e = Table::concat(&[a.clone(), wrong_type])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`n`") && e.contains("part 1"), "{e}");
+        let wrong_name = Table::new()
+            .with("n", ColumnData::I64(vec![3]))
+            .with("t", s(&["c"]));
+        let e = Table::concat(&[a.clone(), wrong_name])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`t`"), "{e}");
+        let extra = b.clone().with("z", ColumnData::Bool(vec![true]));
+        let e = Table::concat(&[a.clone(), extra]).unwrap_err().to_string();
+        assert!(e.contains("`z`"), "{e}");
+
+        let f = c.filter_rows(&[true, false, true]);
+        assert_eq!(f.column("s"), Some(&s(&["a", "c"])));
+        assert_eq!(c.filter_rows(&[false, true]).num_rows(), 1);
+        let t = c.take_rows(&[2, 0, 2, 99]);
+        assert_eq!(t.column("n"), Some(&ColumnData::I64(vec![3, 1, 3])));
+        assert_eq!(t.column("s"), Some(&s(&["c", "a", "c"])));
+        assert_eq!(c.column_names(), ["n", "s"]);
+    }
+}

@@ -1,0 +1,3 @@
+//! Vehicles and trains: axle layouts, Eurocode HSLM-A trains.
+
+pub mod hslm;
