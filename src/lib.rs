@@ -15,6 +15,8 @@
 //! | [`vehicle`] | trains of axles, Eurocode HSLM-A trains |
 //! | [`solver`] | Newmark time integration, moving-force trains on the modal or FE bridge |
 //! | [`scenario`] | TOML scenario files, `--set` overrides, validation |
+//! | [`simulation`] | run one job: prepare, integrate, reduce (no I/O, no threads) |
+//! | [`output`] | tidy tables to and from Parquet, atomic files |
 //! | [`cli`] | the `vbisweep` command line |
 //!
 //! ## Units
@@ -35,7 +37,10 @@ pub mod bridge;
 pub mod cli;
 pub mod error;
 pub mod math;
+pub mod output;
 pub mod scenario;
+pub mod simulation;
+pub mod solver;
 pub mod units;
 pub mod vehicle;
 

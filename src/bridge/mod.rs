@@ -106,6 +106,40 @@ pub struct BridgeSpec {
     pub track_eccentricity: f64,
     /// Height h_r of the rail head above the girder axis, m.
     pub rail_height: f64,
+    /// Track type, which sets the EN 1990 deck-acceleration limit.
+    pub track: TrackType,
+}
+
+/// Track on the deck (EN 1990 A2.4.4.2.1 deck-acceleration limits, physics.md §6.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrackType {
+    /// Ballasted track: 3.5 m/s².
+    Ballasted,
+    /// Direct-fastened track: 5 m/s².
+    DirectFastening,
+}
+
+impl TrackType {
+    /// Names accepted in scenario files.
+    pub const NAMES: [&'static str; 2] = ["ballasted", "direct-fastening"];
+
+    /// Parse a scenario name.
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "ballasted" => Some(TrackType::Ballasted),
+            "direct-fastening" => Some(TrackType::DirectFastening),
+            _ => None,
+        }
+    }
+
+    /// Peak vertical deck acceleration limit, m/s².
+    pub fn acceleration_limit(&self) -> f64 {
+        match self {
+            TrackType::Ballasted => 3.5,
+            TrackType::DirectFastening => 5.0,
+        }
+    }
 }
 
 impl BridgeSpec {
@@ -156,6 +190,7 @@ impl BridgeSpec {
             elements_per_span: 16,
             track_eccentricity: 0.0,
             rail_height: 1.64,
+            track: TrackType::Ballasted,
         }
     }
 
@@ -182,6 +217,7 @@ impl BridgeSpec {
             elements_per_span: 28,
             track_eccentricity: 0.0,
             rail_height: 1.64,
+            track: TrackType::Ballasted,
         }
     }
 
@@ -207,6 +243,7 @@ impl BridgeSpec {
             elements_per_span: 16,
             track_eccentricity: 0.0,
             rail_height: 1.64,
+            track: TrackType::Ballasted,
         }
     }
 }

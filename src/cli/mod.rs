@@ -4,7 +4,10 @@
 use crate::bridge::modal::{modes, ModeSelection};
 use crate::bridge::BridgeModel;
 use crate::error::Result;
+use crate::output::{write_table, ColumnData, Table};
 use crate::scenario::{self, Doc};
+use crate::simulation;
+use crate::solver::ObsHistory;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -57,6 +60,18 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run one job and print the reduced results.
+    Simulate {
+        /// Scenario.
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write the time histories of the observation points to this Parquet file.
+        #[arg(long, value_name = "PATH.parquet")]
+        history: Option<PathBuf>,
+    },
 }
 
 /// Run the command line; returns the process exit code.
@@ -68,6 +83,11 @@ pub fn run(cli: Cli) -> Result<i32> {
             cutoff_hz,
             json,
         } => cmd_modes(&scenario, count, cutoff_hz, json),
+        Command::Simulate {
+            scenario,
+            json,
+            history,
+        } => cmd_simulate(&scenario, json, history.as_deref()),
     }
 }
 
@@ -161,6 +181,98 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
             }
             println!();
         }
+    }
+    Ok(0)
+}
+
+fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>) -> Result<i32> {
+    let doc = sa.load()?;
+    let sc = scenario::resolve(&doc)?;
+    let prepared = simulation::prepare(&sc)?;
+    let mut hist = history.map(|_| ObsHistory::default());
+    let out = simulation::simulate(&sc, &prepared, hist.as_mut())?;
+    if let (Some(path), Some(h)) = (history, hist) {
+        let span: Vec<i64> = h
+            .point
+            .iter()
+            .map(|&o| {
+                sc.observe
+                    .get(o)
+                    .map_or(0, |_| prepared.obs[o].span as i64 + 1)
+            })
+            .collect();
+        let mut t = Table::new();
+        t.push("t_s", ColumnData::F64(h.t));
+        t.push(
+            "point",
+            ColumnData::I64(h.point.iter().map(|&p| p as i64).collect()),
+        );
+        t.push("span", ColumnData::I64(span));
+        t.push("vertical_disp_m", ColumnData::F64(h.vertical_disp));
+        t.push("radial_disp_m", ColumnData::F64(h.radial_disp));
+        t.push("vertical_accel_m_s2", ColumnData::F64(h.vertical_accel));
+        t.push("static_vertical_disp_m", ColumnData::F64(h.static_vertical));
+        t.push(
+            "pseudo_static_radial_disp_m",
+            ColumnData::F64(h.pseudo_static_radial),
+        );
+        let spec = serde_json::to_string(&sc).unwrap_or_default();
+        write_table(path, &t, &[("vbisweep.scenario".to_string(), spec)])?;
+    }
+    if json {
+        let v = serde_json::json!({ "file": doc.file(), "scenario": sc, "result": out });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        println!(
+            "{}: {:.1} km/h, S^B vertical {:.4} (f = {:.4} Hz), lateral {:.4} (f = {:.4} Hz), {} steps",
+            doc.file(),
+            out.speed_kmh,
+            out.s_b_vertical,
+            out.f_vertical_hz,
+            out.s_b_lateral,
+            out.f_lateral_hz,
+            out.steps
+        );
+        println!(
+            "{:>4} {:>8} {:>12} {:>12} {:>8} {:>12} {:>12} {:>8} {:>10} {:>12} {:>12}",
+            "span",
+            "s (m)",
+            "w_dyn (m)",
+            "w_st (m)",
+            "I_vert",
+            "v_dyn (m)",
+            "v_pst (m)",
+            "I_rad",
+            "a (m/s2)",
+            "w_res (m)",
+            "v_res (m)"
+        );
+        for p in &out.points {
+            println!(
+                "{:>4} {:>8.2} {:>12.4e} {:>12.4e} {:>8.4} {:>12.4e} {:>12.4e} {:>8.4} {:>10.4} {:>12.4e} {:>12.4e}",
+                p.span,
+                p.s_m,
+                p.peak_vertical_disp_m,
+                p.static_vertical_disp_m,
+                p.impact_factor_vertical,
+                p.peak_radial_disp_m,
+                p.pseudo_static_radial_disp_m,
+                p.impact_factor_radial,
+                p.peak_vertical_accel_m_s2,
+                p.residual_vertical_amplitude_m,
+                p.residual_radial_amplitude_m
+            );
+        }
+        println!(
+            "peak deck acceleration {:.3} m/s2 against the EN 1990 limit {} m/s2: {}",
+            out.peak_deck_accel_m_s2,
+            out.deck_accel_limit_m_s2,
+            if out.deck_accel_exceeded {
+                "EXCEEDED"
+            } else {
+                "ok"
+            }
+        );
     }
     Ok(0)
 }

@@ -9,8 +9,11 @@ mod reader;
 
 pub use reader::{Doc, SectionReader};
 
-use crate::bridge::{BridgeSpec, Layout, Supports};
+use crate::bridge::{BridgeSpec, Layout, Supports, TrackType};
 use crate::error::{Error, Result};
+use crate::solver::{BridgeForm, Newmark, SolverSpec};
+use crate::vehicle::hslm::hslm;
+use crate::vehicle::{AxleLayout, TrainSpec};
 
 /// Top-level tables a scenario may contain.
 pub const TABLES: [&str; 6] = ["bridge", "train", "vehicle", "solver", "output", "sweep"];
@@ -114,6 +117,9 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
     }
     let track_eccentricity = r.f64_or("track_eccentricity_m", 0.0)?;
     let rail_height = r.f64_or("rail_height_m", 1.64)?;
+    let track_name = r.string_or("track", "ballasted")?;
+    let track = TrackType::from_name(&track_name)
+        .ok_or_else(|| r.err("track", &track_name, "one of ballasted, direct-fastening"))?;
     r.finish()?;
     Ok(BridgeSpec {
         layout,
@@ -133,6 +139,7 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
         elements_per_span,
         track_eccentricity,
         rail_height,
+        track,
     })
 }
 
@@ -152,4 +159,233 @@ pub fn check_tables(doc: &Doc) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The vehicle model (`vehicle.model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VehicleModel {
+    /// Axles as moving forces (weights and centrifugal forces).
+    MovingForce,
+}
+
+/// A fully resolved scenario: everything one job needs.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Scenario {
+    /// Bridge.
+    pub bridge: BridgeSpec,
+    /// Train.
+    pub train: TrainSpec,
+    /// Vehicle model.
+    pub vehicle: VehicleModel,
+    /// Solver settings.
+    pub solver: SolverSpec,
+    /// Observation points (arc positions, m); midspans of every span by default.
+    pub observe: Vec<f64>,
+}
+
+/// Longest train accepted, m.
+pub const MAX_TRAIN_LENGTH_M: f64 = 1000.0;
+
+/// Read the `[train]` table. `required` = false lets `modes` work on a bridge-only file
+/// (returns `Ok(None)` when the table is absent).
+pub fn train_spec(doc: &Doc) -> Result<Option<TrainSpec>> {
+    let r = doc.section("train")?;
+    if !r.present() {
+        return Ok(None);
+    }
+    let speed_kmh = match r.raw("speed_kmh") {
+        None => return Err(r.missing("speed_kmh", "a positive speed in km/h")),
+        Some(_) => r.positive("speed_kmh")?,
+    };
+    if speed_kmh > 1000.0 {
+        return Err(r.err("speed_kmh", speed_kmh, "a speed of at most 1000 km/h"));
+    }
+    let speed = crate::units::kmh_to_ms(speed_kmh);
+    if let Some(name) = r.string_opt("hslm")? {
+        let h = hslm(&name)
+            .ok_or_else(|| r.err("hslm", &name, "one of A1, A2, ..., A10 (HSLM-A trains)"))?;
+        for k in [
+            "cars",
+            "car_length_m",
+            "bogie_spacing_m",
+            "wheelbase_m",
+            "axle_layout",
+            "axle_load_kn",
+            "vehicle_mass_kg",
+        ] {
+            if let Some(v) = r.raw(k) {
+                return Err(r.err(
+                    k,
+                    v,
+                    "no value: the HSLM train fixes its own geometry and loads (remove the key or `hslm`)",
+                ));
+            }
+        }
+        r.finish()?;
+        return Ok(Some(TrainSpec {
+            speed,
+            cars: h.coaches + 4,
+            car_length: h.coach_length_m,
+            bogie_spacing: h.coach_length_m,
+            wheelbase: h.bogie_axle_spacing_m,
+            axle_layout: AxleLayout::Bogies,
+            axle_load: h.axle_load_n,
+            hslm: Some(h.name.to_string()),
+        }));
+    }
+    let cars = r.usize_or("cars", 10)?;
+    if cars == 0 || cars > 100 {
+        return Err(r.err("cars", cars, "a number of cars from 1 to 100"));
+    }
+    let car_length = r.positive("car_length_m")?;
+    let layout_name = r.string_or("axle_layout", "bogies")?;
+    let axle_layout = match layout_name.as_str() {
+        "bogies" => AxleLayout::Bogies,
+        "single" => AxleLayout::Single,
+        _ => return Err(r.err("axle_layout", &layout_name, "one of bogies, single")),
+    };
+    let bogie_spacing = r.positive_or("bogie_spacing_m", 17.375_f64.min(0.7 * car_length))?;
+    let wheelbase = r.positive_or("wheelbase_m", 2.5_f64.min(0.1 * car_length))?;
+    if axle_layout == AxleLayout::Bogies && bogie_spacing + wheelbase >= car_length {
+        return Err(r.err(
+            "bogie_spacing_m",
+            bogie_spacing,
+            &format!(
+                "bogie_spacing_m + wheelbase_m ({} m) shorter than car_length_m ({car_length} m)",
+                bogie_spacing + wheelbase
+            ),
+        ));
+    }
+    let axle_load = match (r.raw("axle_load_kn"), r.raw("vehicle_mass_kg")) {
+        (Some(_), Some(_)) => {
+            return Err(r.err(
+                "axle_load_kn",
+                "(given together with vehicle_mass_kg)",
+                "either axle_load_kn or vehicle_mass_kg, not both",
+            ))
+        }
+        (Some(_), None) => 1000.0 * r.positive("axle_load_kn")?,
+        (None, Some(_)) => r.positive("vehicle_mass_kg")? * crate::units::G / 4.0,
+        // ICE trailer of physics.md §2.2: 44 t car body, 2 x 2.4 t bogies, 4 x 2.4 t wheelsets.
+        (None, None) => 58_400.0 * crate::units::G / 4.0,
+    };
+    if cars as f64 * car_length > MAX_TRAIN_LENGTH_M {
+        return Err(r.err(
+            "cars",
+            cars,
+            &format!(
+                "a train of at most {MAX_TRAIN_LENGTH_M} m (cars x car_length_m = {} m)",
+                cars as f64 * car_length
+            ),
+        ));
+    }
+    r.finish()?;
+    Ok(Some(TrainSpec {
+        speed,
+        cars,
+        car_length,
+        bogie_spacing,
+        wheelbase,
+        axle_layout,
+        axle_load,
+        hslm: None,
+    }))
+}
+
+/// Read the `[solver]` table.
+pub fn solver_spec(doc: &Doc) -> Result<SolverSpec> {
+    let r = doc.section("solver")?;
+    let d = SolverSpec::default();
+    let form_name = r.string_or("bridge_form", "modal")?;
+    let form = BridgeForm::from_name(&form_name)
+        .ok_or_else(|| r.err("bridge_form", &form_name, "one of modal, fe"))?;
+    let dt = r.positive_or("dt_s", d.dt)?;
+    if dt > 0.1 {
+        return Err(r.err("dt_s", dt, "a time step of at most 0.1 s"));
+    }
+    let gamma = r.f64_or("newmark_gamma", d.gamma)?;
+    let beta = r.f64_or("newmark_beta", d.beta)?;
+    if let Err(e) = Newmark::new(dt, gamma, beta) {
+        return Err(r.err("newmark_beta", beta, &e.to_string()));
+    }
+    let modal_cutoff_hz = r.positive_or("modal_cutoff_hz", d.modal_cutoff_hz)?;
+    let free_vibration = r.non_negative_or("free_vibration_s", d.free_vibration)?;
+    let static_correction = r.bool_or("static_correction", d.static_correction)?;
+    r.finish()?;
+    Ok(SolverSpec {
+        form,
+        dt,
+        gamma,
+        beta,
+        modal_cutoff_hz,
+        free_vibration,
+        static_correction,
+    })
+}
+
+/// Resolve a whole scenario for one job.
+pub fn resolve(doc: &Doc) -> Result<Scenario> {
+    check_tables(doc)?;
+    let bridge = bridge_spec(doc)?;
+    let train = train_spec(doc)?.ok_or_else(|| {
+        Error::input(
+            doc.file(),
+            "train",
+            "<missing>",
+            "a [train] table with at least speed_kmh and car_length_m (or hslm)",
+        )
+    })?;
+    let v = doc.section("vehicle")?;
+    let model_name = v.string_or("model", "moving-force")?;
+    let vehicle = match model_name.as_str() {
+        "moving-force" => VehicleModel::MovingForce,
+        _ => {
+            return Err(v.err(
+                "model",
+                &model_name,
+                "moving-force (the sprung-mass and multibody-3d vehicles are not available in \
+                 this version)",
+            ))
+        }
+    };
+    v.finish()?;
+    let solver = solver_spec(doc)?;
+    let o = doc.section("output")?;
+    let observe = match o.raw("observe_m") {
+        None => (0..bridge.spans)
+            .map(|k| (k as f64 + 0.5) * bridge.span_length)
+            .collect(),
+        Some(toml::Value::Array(a)) if !a.is_empty() => {
+            let mut xs = Vec::with_capacity(a.len());
+            for item in a {
+                let x = match item {
+                    toml::Value::Float(f) => *f,
+                    toml::Value::Integer(i) => *i as f64,
+                    _ => f64::NAN,
+                };
+                if !(x >= 0.0 && x <= bridge.total_length()) {
+                    return Err(o.err(
+                        "observe_m",
+                        item,
+                        &format!(
+                            "arc positions on the deck, from 0 to {} m",
+                            bridge.total_length()
+                        ),
+                    ));
+                }
+                xs.push(x);
+            }
+            xs
+        }
+        Some(v) => return Err(o.err("observe_m", v, "a non-empty list of arc positions in m")),
+    };
+    o.finish()?;
+    Ok(Scenario {
+        bridge,
+        train,
+        vehicle,
+        solver,
+        observe,
+    })
 }

@@ -1,0 +1,128 @@
+//! Time-domain solution of one job: Newmark integration of the bridge under a train, with the
+//! bridge in modal or direct FE form, reduced to peaks, static references, impact factors
+//! (Eq. 22 in [seed]) and residual vibration.
+
+pub mod moving_force;
+pub mod newmark;
+pub mod prepared;
+
+pub use moving_force::MovingForceRun;
+pub use newmark::Newmark;
+pub use prepared::PreparedBridge;
+
+use serde::Serialize;
+
+/// How the bridge is represented in time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BridgeForm {
+    /// Modal superposition of the modes up to the cut-off, with static correction.
+    Modal,
+    /// Direct integration of the full FE system M, C, K (the seed's approach).
+    Fe,
+}
+
+impl BridgeForm {
+    /// Names accepted in scenario files.
+    pub const NAMES: [&'static str; 2] = ["modal", "fe"];
+
+    /// Parse a scenario name.
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "modal" => Some(BridgeForm::Modal),
+            "fe" => Some(BridgeForm::Fe),
+            _ => None,
+        }
+    }
+}
+
+/// Solver settings (`[solver]` table).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolverSpec {
+    /// Bridge form.
+    pub form: BridgeForm,
+    /// Time step, s.
+    pub dt: f64,
+    /// Newmark γ.
+    pub gamma: f64,
+    /// Newmark β.
+    pub beta: f64,
+    /// Modal cut-off frequency, Hz.
+    pub modal_cutoff_hz: f64,
+    /// Free vibration after the last axle leaves, s.
+    pub free_vibration: f64,
+    /// Static correction of the modal form.
+    pub static_correction: bool,
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        Self {
+            form: BridgeForm::Modal,
+            dt: 1e-3,
+            gamma: 0.5,
+            beta: 0.25,
+            modal_cutoff_hz: 30.0,
+            free_vibration: 1.0,
+            static_correction: true,
+        }
+    }
+}
+
+/// Reduced results at one observation point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObsResult {
+    /// Span number (1-based).
+    pub span: usize,
+    /// Arc position, m.
+    pub s_m: f64,
+    /// Peak |vertical displacement| of the girder axis, m.
+    pub peak_vertical_disp_m: f64,
+    /// Peak |radial displacement| of the girder axis, m.
+    pub peak_radial_disp_m: f64,
+    /// Peak |static vertical displacement| under the axle weights passed quasi-statically, m.
+    pub static_vertical_disp_m: f64,
+    /// Peak |pseudo-static radial displacement| under the centrifugal forces, m.
+    pub pseudo_static_radial_disp_m: f64,
+    /// (R_d − R_s)/R_s, vertical (Eq. 22 in [seed]).
+    pub impact_factor_vertical: f64,
+    /// (R_d − R_s)/R_s, radial.
+    pub impact_factor_radial: f64,
+    /// Peak |vertical acceleration| of the deck axis, m/s².
+    pub peak_vertical_accel_m_s2: f64,
+    /// Largest |vertical displacement| after the last axle left the deck, m.
+    pub residual_vertical_amplitude_m: f64,
+    /// Largest |radial displacement| after the last axle left the deck, m.
+    pub residual_radial_amplitude_m: f64,
+}
+
+/// Time histories of the observation points (one row per step and point).
+#[derive(Debug, Clone, Default)]
+pub struct ObsHistory {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// Observation point index.
+    pub point: Vec<usize>,
+    /// Vertical displacement, m.
+    pub vertical_disp: Vec<f64>,
+    /// Radial displacement, m.
+    pub radial_disp: Vec<f64>,
+    /// Vertical acceleration, m/s².
+    pub vertical_accel: Vec<f64>,
+    /// Static vertical displacement (weights), m.
+    pub static_vertical: Vec<f64>,
+    /// Pseudo-static radial displacement (centrifugal forces), m.
+    pub pseudo_static_radial: Vec<f64>,
+}
+
+impl ObsHistory {
+    fn push(&mut self, t: f64, o: usize, disp: [f64; 2], acc: f64, st: [f64; 2]) {
+        self.t.push(t);
+        self.point.push(o);
+        self.vertical_disp.push(disp[0]);
+        self.radial_disp.push(disp[1]);
+        self.vertical_accel.push(acc);
+        self.static_vertical.push(st[0]);
+        self.pseudo_static_radial.push(st[1]);
+    }
+}
