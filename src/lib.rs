@@ -16,6 +16,7 @@
 //! | [`solver`] | Newmark time integration, moving-force trains on the modal or FE bridge |
 //! | [`scenario`] | TOML scenario files, `--set` overrides, validation |
 //! | [`simulation`] | run one job: prepare, integrate, reduce (no I/O, no threads) |
+//! | [`sweep`] | sweep files, planner, rayon runner, resume, shards, merge |
 //! | [`output`] | tidy tables to and from Parquet, atomic files |
 //! | [`cli`] | the `vbisweep` command line |
 //!
@@ -41,6 +42,7 @@ pub mod output;
 pub mod scenario;
 pub mod simulation;
 pub mod solver;
+pub mod sweep;
 pub mod units;
 pub mod vehicle;
 

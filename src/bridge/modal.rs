@@ -192,10 +192,37 @@ pub fn unit_modes(k: &SymBanded, m: &SymBanded, count: usize) -> Result<Vec<(f64
 }
 
 /// Dense generalized solution (faer), the independent reference for the Lanczos solver.
+///
+/// The pencil is reduced with the Cholesky factor of K, not of M: M φ = θ K φ with θ = 1/λ, so
+/// the wanted lowest modes are the dominant θ and carry a relative error of order ε even though
+/// the deck's spectrum spans about eight decades (λ_max/λ_min ~ 1e7 to 1e8 for 2 m elements).
+/// The M-based reduction K φ = λ M φ puts the lowest modes at the bottom of that spectrum,
+/// where faer's dense symmetric solver loses them: on the 7-span Sec. 4.3 deck (1 150 DOFs)
+/// it returned vertical modes wrong by up to 4.6e-4 in frequency with residuals of order 1.
 pub fn dense_modes(k: &SymBanded, m: &SymBanded, count: usize) -> Result<Vec<(f64, Vec<f64>)>> {
     let n = k.n();
-    let (vals, vecs) = dense::generalized_eigen(n, &k.to_dense(), &m.to_dense())?;
-    Ok(vals.into_iter().zip(vecs).take(count).collect())
+    let (theta, vecs) =
+        dense::generalized_eigen(n, &m.to_dense(), &k.to_dense()).map_err(|_| {
+            Error::numerical(
+                "modal analysis (dense)",
+                "the stiffness matrix is not positive definite: the supports leave a mechanism",
+            )
+        })?;
+    // θ ascending ↔ λ descending: take the largest θ first. x is K-normalised, so
+    // xᵀ M x = θ and φ = x/√θ is mass-normalised.
+    let mut out = Vec::with_capacity(count.min(n));
+    for (th, mut x) in theta.into_iter().zip(vecs).rev().take(count) {
+        if !(th > 0.0) || !th.is_finite() {
+            return Err(Error::numerical(
+                "modal analysis (dense)",
+                format!("non-positive mass eigenvalue {th:e}"),
+            ));
+        }
+        let s = th.sqrt();
+        x.iter_mut().for_each(|v| *v /= s);
+        out.push((1.0 / th, x));
+    }
+    Ok(out)
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

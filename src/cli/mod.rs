@@ -8,7 +8,10 @@ use crate::output::{write_table, ColumnData, Table};
 use crate::scenario::{self, Doc};
 use crate::simulation;
 use crate::solver::ObsHistory;
+use crate::sweep::{Plan, Progress, RunOptions, SweepSpec};
 use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 /// vbisweep: vehicle-bridge interaction sweeps for high-speed trains on curved bridges.
@@ -42,9 +45,73 @@ impl ScenarioArgs {
     }
 }
 
+/// Options of the sweep subcommands.
+#[derive(Debug, Args, Clone)]
+pub struct SweepArgs {
+    /// Sweep (or scenario) file.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Add an axis: `--axis key=from:to:step` or `--axis key=a,b,c` (repeatable).
+    #[arg(long = "axis", value_name = "KEY=RANGE")]
+    pub axis: Vec<String>,
+    /// Accept a plan over the job limit.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl SweepArgs {
+    fn plan(&self) -> Result<Plan> {
+        let doc = self.scenario.load()?;
+        let spec = SweepSpec::from_doc(&doc, &self.axis)?;
+        Plan::build(spec, self.force)
+    }
+}
+
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Run a sweep into Parquet tables.
+    Run {
+        /// Sweep.
+        #[command(flatten)]
+        sweep: SweepArgs,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Complete an interrupted run in the same directory.
+        #[arg(long)]
+        resume: bool,
+        /// Run slice K of N (`K/N`; defaults from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Jobs per chunk (part file and row group).
+        #[arg(long, default_value_t = crate::sweep::runner::DEFAULT_CHUNK)]
+        chunk: usize,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Print the size of a sweep and a time estimate.
+    Plan {
+        /// Sweep.
+        #[command(flatten)]
+        sweep: SweepArgs,
+        /// Sample jobs to time for the estimate.
+        #[arg(long, default_value_t = 3)]
+        samples: usize,
+    },
+    /// Merge shard outputs into one set of tables.
+    Merge {
+        /// Directories holding shard tables.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output directory (default: the first directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print the bridge modes (and the critical speeds when the scenario has a car length).
     Modes {
         /// Scenario.
@@ -88,6 +155,24 @@ pub fn run(cli: Cli) -> Result<i32> {
             json,
             history,
         } => cmd_simulate(&scenario, json, history.as_deref()),
+        Command::Run {
+            sweep,
+            out,
+            threads,
+            resume,
+            shard,
+            chunk,
+            quiet,
+        } => cmd_run(&sweep, out, threads, resume, shard, chunk, quiet),
+        Command::Plan { sweep, samples } => cmd_plan(&sweep, samples),
+        Command::Merge { dirs, out } => {
+            let out = out.unwrap_or_else(|| dirs[0].clone());
+            let written = crate::sweep::merge(&dirs, &out)?;
+            for w in written {
+                println!("wrote {}", w.display());
+            }
+            Ok(0)
+        }
     }
 }
 
@@ -272,6 +357,136 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
             } else {
                 "ok"
             }
+        );
+    }
+    Ok(0)
+}
+
+struct Bar(ProgressBar);
+
+impl Progress for Bar {
+    fn start(&self, total: u64, done: u64) {
+        self.0.set_length(total);
+        self.0.set_position(done);
+        self.0.reset_eta();
+    }
+    fn inc(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+fn parse_shard(arg: Option<String>) -> Result<Option<(usize, usize)>> {
+    let text = match arg {
+        Some(s) => s,
+        None => match (
+            std::env::var("SLURM_ARRAY_TASK_ID"),
+            std::env::var("SLURM_ARRAY_TASK_COUNT"),
+        ) {
+            (Ok(id), Ok(n)) => {
+                // Slurm array ids are usually 0-based when the array is 0..N-1; accept both by
+                // using SLURM_ARRAY_TASK_MIN when present.
+                let min = std::env::var("SLURM_ARRAY_TASK_MIN")
+                    .ok()
+                    .and_then(|m| m.parse::<usize>().ok())
+                    .unwrap_or(0);
+                let id: usize = id.parse().map_err(|_| {
+                    crate::Error::input("SLURM_ARRAY_TASK_ID", "shard", &id, "a whole number")
+                })?;
+                format!("{}/{}", id - min.min(id) + 1, n)
+            }
+            _ => return Ok(None),
+        },
+    };
+    let bad = || crate::Error::input("--shard", "shard", &text, "K/N with 1 <= K <= N");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let k: usize = k.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok(Some((k, n)))
+}
+
+fn cmd_run(
+    sa: &SweepArgs,
+    out: PathBuf,
+    threads: usize,
+    resume: bool,
+    shard: Option<String>,
+    chunk: usize,
+    quiet: bool,
+) -> Result<i32> {
+    let shard = parse_shard(shard)?;
+    let plan = sa.plan()?;
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden())
+    } else {
+        let b = ProgressBar::new(0);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} jobs  {per_sec}  ETA {eta}",
+        ) {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b
+    };
+    let opts = RunOptions {
+        out: out.clone(),
+        threads,
+        resume,
+        shard,
+        chunk,
+    };
+    let summary = crate::sweep::run(&plan, &opts, &Bar(bar))?;
+    println!(
+        "{} jobs ({} computed, {} resumed), {} failed, {:.2} s; tables in {}",
+        summary.jobs,
+        summary.computed,
+        summary.resumed,
+        summary.failed,
+        summary.wall_s,
+        out.display()
+    );
+    Ok(if summary.failed > 0 { 3 } else { 0 })
+}
+
+fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
+    let plan = sa.plan()?;
+    let n = plan.jobs.len();
+    let invalid = plan.jobs.iter().filter(|j| j.error.is_some()).count();
+    println!(
+        "{}: {n} jobs, {} distinct bridges, {invalid} invalid combinations",
+        sa.scenario.file.display(),
+        plan.groups.len()
+    );
+    for (a, axis) in plan.spec.axes.iter().enumerate() {
+        println!(
+            "  axis {}: {} ({} values)",
+            a + 1,
+            axis.keys.join(" + "),
+            axis.len()
+        );
+    }
+    let mut times = Vec::new();
+    let step = (n / samples.max(1)).max(1);
+    for j in plan.jobs.iter().step_by(step).take(samples) {
+        let t0 = std::time::Instant::now();
+        if let Ok((sc, pb)) = plan.scenario(j) {
+            let _ = simulation::simulate(&sc, &pb, None);
+            times.push(t0.elapsed().as_secs_f64());
+        }
+    }
+    if !times.is_empty() {
+        let mean = times.iter().sum::<f64>() / times.len() as f64;
+        let threads = rayon::current_num_threads().max(1);
+        println!(
+            "estimate: {:.2} ms per job from {} sample(s); {:.1} s on {} thread(s)",
+            mean * 1e3,
+            times.len(),
+            mean * n as f64 / threads as f64,
+            threads
         );
     }
     Ok(0)

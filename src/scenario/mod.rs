@@ -5,7 +5,7 @@
 //! `sweeps/README.md`. Every error names the file (or `--set`), the dotted key, the value
 //! and what was expected.
 
-mod reader;
+pub mod reader;
 
 pub use reader::{Doc, SectionReader};
 

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use std::cell::RefCell;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 /// A scenario document: the parsed TOML, the file it came from, and the keys overridden on the
@@ -11,7 +11,7 @@ use std::path::Path;
 pub struct Doc {
     file: String,
     table: toml::Table,
-    overridden: BTreeSet<String>,
+    overridden: BTreeMap<String, String>,
 }
 
 impl Doc {
@@ -30,7 +30,7 @@ impl Doc {
         Ok(Self {
             file: file.to_string(),
             table,
-            overridden: BTreeSet::new(),
+            overridden: BTreeMap::new(),
         })
     }
 
@@ -46,10 +46,9 @@ impl Doc {
 
     /// Where a dotted key's value came from: the file, or `--set`.
     pub fn source_of(&self, key: &str) -> String {
-        if self.overridden.contains(key) {
-            "--set".to_string()
-        } else {
-            self.file.clone()
+        match self.overridden.get(key) {
+            Some(src) => src.clone(),
+            None => self.file.clone(),
         }
     }
 
@@ -71,6 +70,12 @@ impl Doc {
 
     /// Set a dotted key (`table.key` or deeper) to a value, creating tables as needed.
     pub fn set_value(&mut self, key: &str, value: toml::Value) -> Result<()> {
+        self.set_value_from(key, value, "--set")
+    }
+
+    /// As [`Doc::set_value`], naming `source` (e.g. `sweep.toml, sweep.axis[0]`) in errors
+    /// about this key.
+    pub fn set_value_from(&mut self, key: &str, value: toml::Value, source: &str) -> Result<()> {
         let parts: Vec<&str> = key.split('.').collect();
         if parts.len() < 2 || parts.iter().any(|p| p.is_empty()) {
             return Err(Error::input(
@@ -98,8 +103,13 @@ impl Doc {
             };
         }
         t.insert(parts[parts.len() - 1].to_string(), value);
-        self.overridden.insert(key.to_string());
+        self.overridden.insert(key.to_string(), source.to_string());
         Ok(())
+    }
+
+    /// Remove a top-level table (e.g. `sweep`) and return it.
+    pub fn remove_table(&mut self, name: &str) -> Option<toml::Value> {
+        self.table.remove(name)
     }
 
     /// Value at a dotted key, if present.

@@ -1,0 +1,628 @@
+//! The sweep runner: jobs in fixed chunks, each chunk run on the rayon pool with an indexed
+//! collect (so results are bit-identical for any thread count) and written as atomic part
+//! files; the final tables are streamed from the parts in chunk order (one row group per
+//! chunk). A killed run leaves only complete part files; `--resume` skips them.
+
+use super::plan::{Job, Plan};
+use crate::error::{Error, Result};
+use crate::output::{read_table, write_json_atomic, write_table, ColumnData, Table, TableWriter};
+use crate::simulation::{self, JobOutcome};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Progress reporting (implemented by the command line with a progress bar).
+pub trait Progress: Sync {
+    /// The run starts: `total` jobs in this run, `done` already on disk.
+    fn start(&self, total: u64, done: u64);
+    /// `n` more jobs finished.
+    fn inc(&self, n: u64);
+    /// The run ended.
+    fn finish(&self);
+}
+
+/// Options of a run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// Worker threads (0 = all cores).
+    pub threads: usize,
+    /// Skip the chunks already on disk.
+    pub resume: bool,
+    /// Run only slice K of N (1-based K).
+    pub shard: Option<(usize, usize)>,
+    /// Jobs per chunk (part file and final row group).
+    pub chunk: usize,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Jobs in this run (or shard).
+    pub jobs: usize,
+    /// Jobs computed now.
+    pub computed: usize,
+    /// Jobs found on disk.
+    pub resumed: usize,
+    /// Failed jobs.
+    pub failed: usize,
+    /// Wall time, s.
+    pub wall_s: f64,
+    /// Tables written.
+    pub tables: Vec<PathBuf>,
+}
+
+/// Default jobs per chunk.
+pub const DEFAULT_CHUNK: usize = 256;
+
+struct JobResult {
+    outcome: std::result::Result<JobOutcome, String>,
+    wall_s: f64,
+}
+
+fn run_job(plan: &Plan, job: &Job) -> JobResult {
+    let t0 = Instant::now();
+    let outcome = plan
+        .scenario(job)
+        .and_then(|(sc, pb)| simulation::simulate(&sc, &pb, None))
+        .map_err(|e| e.to_string());
+    JobResult {
+        outcome,
+        wall_s: t0.elapsed().as_secs_f64(),
+    }
+}
+
+fn shard_suffix(shard: Option<(usize, usize)>) -> String {
+    match shard {
+        None => String::new(),
+        Some((k, n)) => format!(".shard-{k}-of-{n}"),
+    }
+}
+
+/// Chunk range of a shard.
+fn shard_chunks(n_chunks: usize, shard: Option<(usize, usize)>) -> std::ops::Range<usize> {
+    match shard {
+        None => 0..n_chunks,
+        Some((k, n)) => ((k - 1) * n_chunks / n)..(k * n_chunks / n),
+    }
+}
+
+/// Run (part of) a plan into `opts.out`.
+pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<RunSummary> {
+    let t0 = Instant::now();
+    if let Some((k, n)) = opts.shard {
+        if n == 0 || k == 0 || k > n {
+            return Err(Error::input(
+                "--shard",
+                "shard",
+                format!("{k}/{n}"),
+                "K/N with 1 <= K <= N",
+            ));
+        }
+    }
+    let chunk = opts.chunk.max(1);
+    let n_jobs = plan.jobs.len();
+    let n_chunks = n_jobs.div_ceil(chunk);
+    let chunks = shard_chunks(n_chunks, opts.shard);
+    let suffix = shard_suffix(opts.shard);
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let parts = out.join(format!("parts{suffix}"));
+    let final_jobs = out.join(format!("jobs{suffix}.parquet"));
+    if final_jobs.exists() && !opts.resume {
+        return Err(Error::input(
+            "--out",
+            "out",
+            out.display(),
+            "an empty or new output directory (it holds the tables of a finished run; pass \
+             --resume to reuse them)",
+        ));
+    }
+    if parts.exists() && !opts.resume {
+        return Err(Error::input(
+            "--out",
+            "out",
+            out.display(),
+            "an empty or new output directory (it holds part files of an interrupted run; \
+             pass --resume to complete it)",
+        ));
+    }
+    std::fs::create_dir_all(&parts).map_err(|e| Error::io(&parts, e))?;
+    // Leftover temp files of a killed run.
+    if let Ok(rd) = std::fs::read_dir(&parts) {
+        for e in rd.flatten() {
+            if e.file_name()
+                .to_string_lossy()
+                .ends_with(crate::output::TEMP_SUFFIX)
+            {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    let md = metadata(plan, chunk, opts.shard);
+    let shard_jobs: usize = chunks
+        .clone()
+        .map(|c| ((c + 1) * chunk).min(n_jobs) - c * chunk)
+        .sum();
+
+    let mut todo = Vec::new();
+    let mut resumed = 0;
+    if !final_jobs.exists() {
+        for c in chunks.clone() {
+            let jobs = &plan.jobs[c * chunk..((c + 1) * chunk).min(n_jobs)];
+            let jp = parts.join(format!("jobs-{c:06}.parquet"));
+            if opts.resume && jp.exists() {
+                let (t, _) = read_table(&jp)?;
+                let ids_match = match t.column("job_id") {
+                    Some(ColumnData::Str(ids)) => {
+                        ids.len() == jobs.len() && ids.iter().zip(jobs).all(|(a, j)| *a == j.id)
+                    }
+                    _ => false,
+                };
+                if !ids_match {
+                    return Err(Error::output(
+                        &jp,
+                        "holds jobs of a different sweep; use a new --out",
+                    ));
+                }
+                resumed += jobs.len();
+            } else {
+                todo.push(c);
+            }
+        }
+    } else {
+        resumed = shard_jobs;
+    }
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads)
+        .build()
+        .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))?;
+    progress.start(shard_jobs as u64, resumed as u64);
+    let mut computed = 0;
+    for c in &todo {
+        let jobs = &plan.jobs[c * chunk..((c + 1) * chunk).min(n_jobs)];
+        let results: Vec<JobResult> = pool.install(|| {
+            jobs.par_iter()
+                .map(|j| {
+                    let r = run_job(plan, j);
+                    progress.inc(1);
+                    r
+                })
+                .collect()
+        });
+        computed += jobs.len();
+        let (jt, bt, tt) = chunk_tables(plan, jobs, &results);
+        write_table(&parts.join(format!("bridge-{c:06}.parquet")), &bt, &md)?;
+        write_table(&parts.join(format!("timings-{c:06}.parquet")), &tt, &md)?;
+        // The jobs part is written last: its presence marks the chunk complete.
+        write_table(&parts.join(format!("jobs-{c:06}.parquet")), &jt, &md)?;
+    }
+    progress.finish();
+
+    // Final tables, streamed from the parts; jobs last, so its presence means all are complete.
+    let mut tables = Vec::new();
+    for name in ["bridge", "timings", "jobs"] {
+        let path = out.join(format!("{name}{suffix}.parquet"));
+        if !final_jobs.exists() {
+            let mut w = TableWriter::create(&path, &md)?;
+            for c in chunks.clone() {
+                let (t, _) = read_table(&parts.join(format!("{name}-{c:06}.parquet")))?;
+                w.write(&t)?;
+            }
+            if chunks.is_empty() {
+                w.write(&empty_table(plan, name))?;
+            }
+            w.finish()?;
+        }
+        tables.push(path);
+    }
+    tables.rotate_right(1);
+    let _ = std::fs::remove_dir_all(&parts);
+
+    let (jt, _) = read_table(&final_jobs)?;
+    let failures: Vec<serde_json::Value> = match (
+        jt.column("status"),
+        jt.column("message"),
+        jt.column("job_index"),
+    ) {
+        (Some(ColumnData::Str(s)), Some(ColumnData::Str(m)), Some(ColumnData::U64(ix))) => s
+            .iter()
+            .zip(m)
+            .zip(ix)
+            .filter(|((s, _), _)| s.as_str() != "ok")
+            .map(|((_, m), i)| serde_json::json!({"job_index": i, "message": m}))
+            .collect(),
+        _ => Vec::new(),
+    };
+    let wall_s = t0.elapsed().as_secs_f64();
+    let manifest = serde_json::json!({
+        "vbisweep_version": env!("CARGO_PKG_VERSION"),
+        "spec": serde_json::from_str::<serde_json::Value>(&plan.spec_json()).unwrap_or_default(),
+        "jobs_total": n_jobs,
+        "jobs_in_this_output": shard_jobs,
+        "shard": opts.shard.map(|(k, n)| format!("{k}/{n}")),
+        "distinct_bridges": plan.groups.len(),
+        "computed_now": computed,
+        "resumed": resumed,
+        "failed": failures.len(),
+        "failures": failures.iter().take(1000).collect::<Vec<_>>(),
+        "threads": pool.current_num_threads(),
+        "chunk_jobs": chunk,
+        "wall_time_s": wall_s,
+        "tables": tables.iter().map(|p| p.file_name().map(|f| f.to_string_lossy().to_string())).collect::<Vec<_>>(),
+    });
+    write_json_atomic(&out.join(format!("manifest{suffix}.json")), &manifest)?;
+    Ok(RunSummary {
+        jobs: shard_jobs,
+        computed,
+        resumed,
+        failed: failures.len(),
+        wall_s,
+        tables,
+    })
+}
+
+fn metadata(plan: &Plan, chunk: usize, shard: Option<(usize, usize)>) -> Vec<(String, String)> {
+    vec![
+        (
+            "vbisweep.version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+        ("vbisweep.spec".to_string(), plan.spec_json()),
+        (
+            "vbisweep.total_jobs".to_string(),
+            plan.jobs.len().to_string(),
+        ),
+        ("vbisweep.chunk_jobs".to_string(), chunk.to_string()),
+        (
+            "vbisweep.shard".to_string(),
+            shard.map_or("all".to_string(), |(k, n)| format!("{k}/{n}")),
+        ),
+    ]
+}
+
+fn empty_table(plan: &Plan, name: &str) -> Table {
+    let (j, b, t) = chunk_tables(plan, &[], &[]);
+    match name {
+        "jobs" => j,
+        "bridge" => b,
+        _ => t,
+    }
+}
+
+/// Column type of an axis key from its values.
+fn axis_column(plan: &Plan, k: usize, jobs: &[Job]) -> ColumnData {
+    let all = plan.spec.axes.iter().flat_map(|a| a.values.iter()).nth(k);
+    let kind = all.map_or(0, |vals| {
+        if vals.iter().all(|v| v.is_integer()) {
+            0
+        } else if vals.iter().all(|v| v.is_integer() || v.is_float()) {
+            1
+        } else if vals.iter().all(|v| v.is_bool()) {
+            2
+        } else {
+            3
+        }
+    });
+    fn val(j: &Job, k: usize) -> &toml::Value {
+        &j.values[k]
+    }
+    let get = |j| val(j, k);
+    match kind {
+        0 => ColumnData::I64(
+            jobs.iter()
+                .map(|j| get(j).as_integer().unwrap_or(0))
+                .collect(),
+        ),
+        1 => ColumnData::F64(
+            jobs.iter()
+                .map(|j| {
+                    let v = get(j);
+                    v.as_float()
+                        .or_else(|| v.as_integer().map(|i| i as f64))
+                        .unwrap_or(f64::NAN)
+                })
+                .collect(),
+        ),
+        2 => ColumnData::Bool(
+            jobs.iter()
+                .map(|j| get(j).as_bool().unwrap_or(false))
+                .collect(),
+        ),
+        _ => ColumnData::Str(
+            jobs.iter()
+                .map(|j| match get(j) {
+                    toml::Value::String(s) => s.clone(),
+                    v => v.to_string(),
+                })
+                .collect(),
+        ),
+    }
+}
+
+fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> (Table, Table, Table) {
+    let mut jt = Table::new();
+    jt.push(
+        "job_index",
+        ColumnData::U64(jobs.iter().map(|j| j.index as u64).collect()),
+    );
+    jt.push(
+        "job_id",
+        ColumnData::Str(jobs.iter().map(|j| j.id.clone()).collect()),
+    );
+    jt.push(
+        "status",
+        ColumnData::Str(
+            results
+                .iter()
+                .map(|r| if r.outcome.is_ok() { "ok" } else { "failed" }.to_string())
+                .collect(),
+        ),
+    );
+    jt.push(
+        "message",
+        ColumnData::Str(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().err().cloned().unwrap_or_default())
+                .collect(),
+        ),
+    );
+    for (k, key) in plan.keys.iter().enumerate() {
+        jt.push(key.clone(), axis_column(plan, k, jobs));
+    }
+    let f = |g: &dyn Fn(&JobOutcome) -> f64| {
+        ColumnData::F64(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().map_or(f64::NAN, g))
+                .collect(),
+        )
+    };
+    jt.push("speed_kmh", f(&|o| o.speed_kmh));
+    jt.push("f_vertical_hz", f(&|o| o.f_vertical_hz));
+    jt.push("f_lateral_hz", f(&|o| o.f_lateral_hz));
+    jt.push("s_b_vertical", f(&|o| o.s_b_vertical));
+    jt.push("s_b_lateral", f(&|o| o.s_b_lateral));
+    jt.push("peak_deck_accel_m_s2", f(&|o| o.peak_deck_accel_m_s2));
+    jt.push("deck_accel_limit_m_s2", f(&|o| o.deck_accel_limit_m_s2));
+    jt.push(
+        "deck_accel_exceeded",
+        ColumnData::Bool(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().is_ok_and(|o| o.deck_accel_exceeded))
+                .collect(),
+        ),
+    );
+    jt.push(
+        "bridge_modes_used",
+        ColumnData::I64(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().map_or(0, |o| o.bridge_modes_used as i64))
+                .collect(),
+        ),
+    );
+    jt.push(
+        "steps",
+        ColumnData::I64(
+            results
+                .iter()
+                .map(|r| r.outcome.as_ref().map_or(0, |o| o.steps as i64))
+                .collect(),
+        ),
+    );
+
+    // Bridge rows: one per job and observation point.
+    let mut ix = Vec::new();
+    let mut ids = Vec::new();
+    let mut point = Vec::new();
+    let mut span = Vec::new();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); 10];
+    for (j, r) in jobs.iter().zip(results) {
+        if let Ok(o) = &r.outcome {
+            for (p, x) in o.points.iter().enumerate() {
+                ix.push(j.index as u64);
+                ids.push(j.id.clone());
+                point.push(p as i64);
+                span.push(x.span as i64);
+                let vals = [
+                    x.s_m,
+                    x.peak_vertical_disp_m,
+                    x.peak_radial_disp_m,
+                    x.static_vertical_disp_m,
+                    x.pseudo_static_radial_disp_m,
+                    x.impact_factor_vertical,
+                    x.impact_factor_radial,
+                    x.peak_vertical_accel_m_s2,
+                    x.residual_vertical_amplitude_m,
+                    x.residual_radial_amplitude_m,
+                ];
+                for (c, v) in cols.iter_mut().zip(vals) {
+                    c.push(v);
+                }
+            }
+        }
+    }
+    let mut bt = Table::new();
+    bt.push("job_index", ColumnData::U64(ix));
+    bt.push("job_id", ColumnData::Str(ids));
+    bt.push("point", ColumnData::I64(point));
+    bt.push("span", ColumnData::I64(span));
+    let names = [
+        "s_m",
+        "peak_vertical_disp_m",
+        "peak_radial_disp_m",
+        "static_vertical_disp_m",
+        "pseudo_static_radial_disp_m",
+        "impact_factor_vertical",
+        "impact_factor_radial",
+        "peak_vertical_accel_m_s2",
+        "residual_vertical_amplitude_m",
+        "residual_radial_amplitude_m",
+    ];
+    for (n, c) in names.iter().zip(cols) {
+        bt.push(*n, ColumnData::F64(c));
+    }
+
+    let mut tt = Table::new();
+    tt.push(
+        "job_index",
+        ColumnData::U64(jobs.iter().map(|j| j.index as u64).collect()),
+    );
+    tt.push(
+        "job_id",
+        ColumnData::Str(jobs.iter().map(|j| j.id.clone()).collect()),
+    );
+    tt.push(
+        "wall_time_s",
+        ColumnData::F64(results.iter().map(|r| r.wall_s).collect()),
+    );
+    (jt, bt, tt)
+}
+
+/// Merge shard outputs (`jobs.shard-K-of-N.parquet` etc. in `dirs`) into `out`, checking that
+/// every job appears exactly once. The merged tables equal those of an unsharded run.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>> {
+    let mut found: Vec<PathBuf> = Vec::new();
+    for d in dirs {
+        let rd = std::fs::read_dir(d).map_err(|e| Error::io(d, e))?;
+        let mut names: Vec<PathBuf> = rd
+            .flatten()
+            .map(|e| e.path())
+            .filter(|p| {
+                p.file_name().is_some_and(|f| {
+                    let f = f.to_string_lossy();
+                    f.starts_with("jobs.shard-") && f.ends_with(".parquet")
+                })
+            })
+            .collect();
+        names.sort();
+        found.extend(names);
+    }
+    if found.is_empty() {
+        return Err(Error::Invalid(format!(
+            "no shard tables (jobs.shard-K-of-N.parquet) found in {}",
+            dirs.iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    let mut md_ref: Option<Vec<(String, String)>> = None;
+    let mut parts: [Vec<Table>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    for jp in &found {
+        let name = jp
+            .file_name()
+            .map(|f| f.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let suffix = name
+            .trim_start_matches("jobs")
+            .trim_end_matches(".parquet")
+            .to_string();
+        let dir = jp.parent().unwrap_or(Path::new("."));
+        for (i, t) in ["jobs", "bridge", "timings"].iter().enumerate() {
+            let p = dir.join(format!("{t}{suffix}.parquet"));
+            let (tab, md) = read_table(&p)?;
+            let md: Vec<(String, String)> = md
+                .into_iter()
+                .filter(|(k, _)| k != "vbisweep.shard")
+                .collect();
+            match &md_ref {
+                None => md_ref = Some(md),
+                Some(r) if *r != md => {
+                    return Err(Error::output(
+                        &p,
+                        "belongs to a different sweep than the other shards",
+                    ))
+                }
+                _ => {}
+            }
+            parts[i].push(tab);
+        }
+    }
+    let md = md_ref.unwrap_or_default();
+    let get = |k: &str| md.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
+    let total: usize = get("vbisweep.total_jobs")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let chunk: usize = get("vbisweep.chunk_jobs")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DEFAULT_CHUNK);
+    let mut md_out = md.clone();
+    md_out.push(("vbisweep.shard".to_string(), "all".to_string()));
+    md_out.sort_by(|a, b| a.0.cmp(&b.0));
+    // Reproduce the metadata order of an unsharded run.
+    let order = [
+        "vbisweep.version",
+        "vbisweep.spec",
+        "vbisweep.total_jobs",
+        "vbisweep.chunk_jobs",
+        "vbisweep.shard",
+    ];
+    md_out.sort_by_key(|(k, _)| order.iter().position(|o| o == k).unwrap_or(usize::MAX));
+
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let mut written = Vec::new();
+    for (i, name) in ["jobs", "bridge", "timings"].iter().enumerate() {
+        let all = Table::concat(&parts[i])?;
+        let idx = match all.column("job_index") {
+            Some(ColumnData::U64(v)) => v.clone(),
+            _ => return Err(Error::Invalid(format!("{name} tables lack job_index"))),
+        };
+        if i == 0 {
+            let mut seen = vec![0u8; total];
+            for &j in &idx {
+                let j = j as usize;
+                if j >= total {
+                    return Err(Error::Invalid(format!(
+                        "job index {j} is beyond the plan of {total} jobs"
+                    )));
+                }
+                seen[j] = seen[j].saturating_add(1);
+            }
+            if let Some(d) = seen.iter().position(|&c| c > 1) {
+                return Err(Error::Invalid(format!(
+                    "job {d} appears in more than one shard"
+                )));
+            }
+            let missing: Vec<usize> = seen
+                .iter()
+                .enumerate()
+                .filter(|(_, &c)| c == 0)
+                .map(|(j, _)| j)
+                .collect();
+            if !missing.is_empty() {
+                return Err(Error::Invalid(format!(
+                    "{} job(s) missing from the shards (first: {:?})",
+                    missing.len(),
+                    &missing[..missing.len().min(10)]
+                )));
+            }
+        }
+        let mut order_idx: Vec<usize> = (0..idx.len()).collect();
+        order_idx.sort_by_key(|&r| idx[r]);
+        let sorted = all.take_rows(&order_idx);
+        let sidx: Vec<u64> = order_idx.iter().map(|&r| idx[r]).collect();
+        let path = out.join(format!("{name}.parquet"));
+        let mut w = TableWriter::create(&path, &md_out)?;
+        let n_chunks = total.div_ceil(chunk.max(1));
+        let mut start = 0;
+        for c in 0..n_chunks {
+            let hi = ((c + 1) * chunk) as u64;
+            let mut end = start;
+            while end < sidx.len() && sidx[end] < hi {
+                end += 1;
+            }
+            let rows: Vec<usize> = (start..end).collect();
+            w.write(&sorted.take_rows(&rows))?;
+            start = end;
+        }
+        w.finish()?;
+        written.push(path);
+    }
+    Ok(written)
+}

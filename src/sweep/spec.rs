@@ -1,0 +1,476 @@
+//! The `[sweep]` table.
+//!
+//! ```toml
+//! [sweep]
+//! max_jobs = 1000000          # optional plan limit (default 1,000,000; `--force` overrides)
+//!
+//! [[sweep.axis]]
+//! key = "train.speed_kmh"     # any scalar scenario key (dotted path)
+//! from = 150.0                # range: from / to with step or count (inclusive ends)
+//! to = 500.0
+//! step = 2.0
+//!
+//! [[sweep.axis]]
+//! key = "bridge.radius_m"
+//! values = [1000.0, 3000.0, 5000.0]   # or an explicit list (numbers, strings, booleans)
+//!
+//! [[sweep.axis]]                       # several keys zipped together (equal lengths)
+//! zip = [ { key = "bridge.span_length_m", values = [20.0, 30.0] },
+//!         { key = "train.car_length_m", values = [25.0, 25.0] } ]
+//! ```
+//!
+//! The special key `train.s_b` gives the speed as S^B = v/(f L) on the first vertical bridge
+//! mode of each job's bridge (Eq. 21 in [seed]). Axes combine as a Cartesian product, the first
+//! axis outermost. `--axis key=from:to:step` and `--axis key=a,b,c` add axes on the command line.
+
+use crate::error::{Error, Result};
+use crate::scenario::reader::parse_value;
+use crate::scenario::{Doc, TABLES};
+
+/// Key that sets the speed through S^B on the first vertical mode.
+pub const S_B_KEY: &str = "train.s_b";
+
+/// One axis: one or more keys (zipped) and their values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Dotted scenario keys (more than one for a zipped axis).
+    pub keys: Vec<String>,
+    /// `values[k][i]`: value of key k at position i.
+    pub values: Vec<Vec<toml::Value>>,
+    /// Where the axis was declared (for messages), e.g. `sweep.axis[2]` or `--axis`.
+    pub origin: String,
+}
+
+impl Axis {
+    /// Number of positions.
+    pub fn len(&self) -> usize {
+        self.values.first().map_or(0, Vec::len)
+    }
+
+    /// Whether the axis is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A sweep: the base scenario document and the axes.
+#[derive(Debug, Clone)]
+pub struct SweepSpec {
+    /// Base scenario (the file without its `[sweep]` table, with `--set` applied).
+    pub base: Doc,
+    /// Axes, outermost first.
+    pub axes: Vec<Axis>,
+    /// Plan limit.
+    pub max_jobs: usize,
+}
+
+/// Default plan limit.
+pub const DEFAULT_MAX_JOBS: usize = 1_000_000;
+/// Largest number of points a single range may expand to.
+const MAX_RANGE_POINTS: f64 = 10_000_000.0;
+
+fn num(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
+}
+
+impl SweepSpec {
+    /// Build from a document (its `[sweep]` table, if any) and command-line axes.
+    pub fn from_doc(doc: &Doc, cli_axes: &[String]) -> Result<Self> {
+        let file = doc.file().to_string();
+        let mut base = doc.clone();
+        let sweep = base.remove_table("sweep");
+        let mut axes = Vec::new();
+        let mut max_jobs = DEFAULT_MAX_JOBS;
+        if let Some(v) = sweep {
+            let toml::Value::Table(t) = v else {
+                return Err(Error::input(&file, "sweep", v, "a table"));
+            };
+            for (k, v) in &t {
+                match k.as_str() {
+                    "max_jobs" => match v {
+                        toml::Value::Integer(i) if *i > 0 => max_jobs = *i as usize,
+                        _ => {
+                            return Err(Error::input(
+                                &file,
+                                "sweep.max_jobs",
+                                v,
+                                "a positive whole number",
+                            ))
+                        }
+                    },
+                    "axis" => {
+                        let toml::Value::Array(list) = v else {
+                            return Err(Error::input(
+                                &file,
+                                "sweep.axis",
+                                v,
+                                "an array of tables ([[sweep.axis]])",
+                            ));
+                        };
+                        for (i, a) in list.iter().enumerate() {
+                            axes.push(parse_axis(&file, &format!("sweep.axis[{i}]"), a)?);
+                        }
+                    }
+                    _ => {
+                        return Err(Error::input(
+                            &file,
+                            format!("sweep.{k}"),
+                            v,
+                            "a known key of [sweep] (unknown key; known: axis, max_jobs)",
+                        ))
+                    }
+                }
+            }
+        }
+        for a in cli_axes {
+            axes.push(parse_cli_axis(a)?);
+        }
+        let spec = SweepSpec {
+            base,
+            axes,
+            max_jobs,
+        };
+        spec.check_keys()?;
+        Ok(spec)
+    }
+
+    fn check_keys(&self) -> Result<()> {
+        let mut seen: Vec<&str> = Vec::new();
+        for a in &self.axes {
+            for k in &a.keys {
+                let file = if a.origin == "--axis" {
+                    "--axis".to_string()
+                } else {
+                    self.base.file().to_string()
+                };
+                let table = k.split('.').next().unwrap_or("");
+                if !k.contains('.') || !TABLES.contains(&table) || table == "sweep" {
+                    return Err(Error::input(
+                        file,
+                        format!("{}.key", a.origin),
+                        k,
+                        "a dotted scenario key such as train.speed_kmh or bridge.radius_m",
+                    ));
+                }
+                if seen.contains(&k.as_str()) {
+                    return Err(Error::input(
+                        file,
+                        format!("{}.key", a.origin),
+                        k,
+                        "each key on one axis only (duplicate axis)",
+                    ));
+                }
+                seen.push(k);
+            }
+        }
+        Ok(())
+    }
+
+    /// Total number of jobs (product of the axis lengths; 1 without axes).
+    pub fn job_count(&self) -> usize {
+        self.axes
+            .iter()
+            .fold(1usize, |n, a| n.saturating_mul(a.len()))
+    }
+}
+
+fn parse_axis(file: &str, origin: &str, v: &toml::Value) -> Result<Axis> {
+    let toml::Value::Table(t) = v else {
+        return Err(Error::input(
+            file,
+            origin,
+            v,
+            "a table with key and values/from/to",
+        ));
+    };
+    if let Some(z) = t.get("zip") {
+        if t.len() != 1 {
+            return Err(Error::input(
+                file,
+                origin,
+                v,
+                "a zipped axis with only the `zip` list",
+            ));
+        }
+        let toml::Value::Array(items) = z else {
+            return Err(Error::input(
+                file,
+                format!("{origin}.zip"),
+                z,
+                "an array of {key, values} tables",
+            ));
+        };
+        if items.len() < 2 {
+            return Err(Error::input(
+                file,
+                format!("{origin}.zip"),
+                z,
+                "at least two zipped keys",
+            ));
+        }
+        let mut keys = Vec::new();
+        let mut values = Vec::new();
+        for (j, it) in items.iter().enumerate() {
+            let sub = parse_axis(file, &format!("{origin}.zip[{j}]"), it)?;
+            keys.extend(sub.keys);
+            values.extend(sub.values);
+        }
+        let n = values[0].len();
+        for (j, vals) in values.iter().enumerate() {
+            if vals.len() != n {
+                return Err(Error::input(
+                    file,
+                    format!("{origin}.zip[{j}]"),
+                    format!("{} values", vals.len()),
+                    format!("as many values as the first zipped key ({n}): zipped axes must have equal lengths"),
+                ));
+            }
+        }
+        return Ok(Axis {
+            keys,
+            values,
+            origin: origin.to_string(),
+        });
+    }
+    let key = match t.get("key") {
+        Some(toml::Value::String(s)) => s.clone(),
+        Some(other) => {
+            return Err(Error::input(
+                file,
+                format!("{origin}.key"),
+                other,
+                "a dotted key string",
+            ))
+        }
+        None => {
+            return Err(Error::input(
+                file,
+                format!("{origin}.key"),
+                "<missing>",
+                "a dotted key string such as train.speed_kmh",
+            ))
+        }
+    };
+    for k in t.keys() {
+        if !["key", "values", "from", "to", "step", "count"].contains(&k.as_str()) {
+            return Err(Error::input(
+                file,
+                format!("{origin}.{k}"),
+                &t[k],
+                "one of key, values, from, to, step, count (unknown key)",
+            ));
+        }
+    }
+    let values = if let Some(vals) = t.get("values") {
+        if t.contains_key("from") || t.contains_key("to") {
+            return Err(Error::input(
+                file,
+                format!("{origin}.values"),
+                vals,
+                "either values or from/to, not both",
+            ));
+        }
+        let toml::Value::Array(list) = vals else {
+            return Err(Error::input(
+                file,
+                format!("{origin}.values"),
+                vals,
+                "an array of values",
+            ));
+        };
+        if list.is_empty() {
+            return Err(Error::input(
+                file,
+                format!("{origin}.values"),
+                vals,
+                "a non-empty list",
+            ));
+        }
+        for x in list {
+            if x.is_table() || x.is_array() {
+                return Err(Error::input(
+                    file,
+                    format!("{origin}.values"),
+                    x,
+                    "scalar values (numbers, strings, booleans)",
+                ));
+            }
+        }
+        list.clone()
+    } else {
+        let get = |k: &str| -> Result<Option<f64>> {
+            match t.get(k) {
+                None => Ok(None),
+                Some(x) => match num(x) {
+                    Some(f) if f.is_finite() => Ok(Some(f)),
+                    _ => Err(Error::input(
+                        file,
+                        format!("{origin}.{k}"),
+                        x,
+                        "a finite number",
+                    )),
+                },
+            }
+        };
+        let from = get("from")?.ok_or_else(|| {
+            Error::input(
+                file,
+                format!("{origin}.from"),
+                "<missing>",
+                "a start value (or use values = [...])",
+            )
+        })?;
+        let to = get("to")?.ok_or_else(|| {
+            Error::input(file, format!("{origin}.to"), "<missing>", "an end value")
+        })?;
+        let step = get("step")?;
+        let count = match t.get("count") {
+            None => None,
+            Some(toml::Value::Integer(c)) if *c >= 1 => Some(*c as usize),
+            Some(x) => {
+                return Err(Error::input(
+                    file,
+                    format!("{origin}.count"),
+                    x,
+                    "a whole number of points >= 1",
+                ))
+            }
+        };
+        let integer = matches!(t.get("from"), Some(toml::Value::Integer(_)))
+            && matches!(t.get("to"), Some(toml::Value::Integer(_)))
+            && matches!(t.get("step"), None | Some(toml::Value::Integer(_)));
+        range_values(file, origin, from, to, step, count, integer)?
+    };
+    Ok(Axis {
+        keys: vec![key],
+        values: vec![values],
+        origin: origin.to_string(),
+    })
+}
+
+fn range_values(
+    file: &str,
+    origin: &str,
+    from: f64,
+    to: f64,
+    step: Option<f64>,
+    count: Option<usize>,
+    integer: bool,
+) -> Result<Vec<toml::Value>> {
+    let xs: Vec<f64> = match (step, count) {
+        (Some(_), Some(_)) => {
+            return Err(Error::input(
+                file,
+                format!("{origin}.step"),
+                "(given with count)",
+                "either step or count, not both",
+            ))
+        }
+        (None, None) => {
+            return Err(Error::input(
+                file,
+                format!("{origin}.step"),
+                "<missing>",
+                "a step (or count) for the range",
+            ))
+        }
+        (Some(h), None) => {
+            if !(h > 0.0) {
+                return Err(Error::input(
+                    file,
+                    format!("{origin}.step"),
+                    h,
+                    "a positive step",
+                ));
+            }
+            if to < from {
+                return Err(Error::input(
+                    file,
+                    format!("{origin}.to"),
+                    to,
+                    format!("an end value >= from = {from} (the range is empty)"),
+                ));
+            }
+            let n = ((to - from) / h + 1e-9).floor() + 1.0;
+            if n > MAX_RANGE_POINTS {
+                return Err(Error::input(
+                    file,
+                    format!("{origin}.step"),
+                    h,
+                    format!("a step giving at most {MAX_RANGE_POINTS} points"),
+                ));
+            }
+            (0..n as usize).map(|i| from + i as f64 * h).collect()
+        }
+        (None, Some(c)) => {
+            if c == 1 {
+                vec![from]
+            } else {
+                (0..c)
+                    .map(|i| from + (to - from) * i as f64 / (c - 1) as f64)
+                    .collect()
+            }
+        }
+    };
+    Ok(xs
+        .into_iter()
+        .map(|x| {
+            if integer {
+                toml::Value::Integer(x.round() as i64)
+            } else {
+                toml::Value::Float(x)
+            }
+        })
+        .collect())
+}
+
+/// Parse `--axis key=from:to:step` or `--axis key=a,b,c`.
+pub fn parse_cli_axis(text: &str) -> Result<Axis> {
+    let Some((key, rhs)) = text.split_once('=') else {
+        return Err(Error::input(
+            "--axis",
+            text,
+            "(no `=`)",
+            "key=from:to:step or key=a,b,c",
+        ));
+    };
+    let key = key.trim().to_string();
+    let rhs = rhs.trim();
+    let values = if rhs.contains(':') {
+        let parts: Vec<&str> = rhs.split(':').collect();
+        let nums: Vec<Option<f64>> = parts.iter().map(|p| p.trim().parse::<f64>().ok()).collect();
+        match (parts.len(), nums.as_slice()) {
+            (3, [Some(a), Some(b), Some(h)]) => {
+                let integer = parts.iter().all(|p| p.trim().parse::<i64>().is_ok());
+                range_values("--axis", &key, *a, *b, Some(*h), None, integer)?
+            }
+            _ => {
+                return Err(Error::input(
+                    "--axis",
+                    &key,
+                    rhs,
+                    "from:to:step with three numbers",
+                ))
+            }
+        }
+    } else {
+        let vals: Vec<toml::Value> = rhs
+            .split(',')
+            .filter(|s| !s.trim().is_empty())
+            .map(|s| parse_value(s.trim()))
+            .collect();
+        if vals.is_empty() {
+            return Err(Error::input("--axis", &key, rhs, "a non-empty list a,b,c"));
+        }
+        vals
+    };
+    Ok(Axis {
+        keys: vec![key],
+        values: vec![values],
+        origin: "--axis".to_string(),
+    })
+}
