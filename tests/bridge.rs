@@ -105,6 +105,7 @@ fn sec41_vertical_and_lateral_fundamentals() {
 /// §1.3), J = 17.34 m^4, A = m/2500, R = 5000 m (assumed), 28 elements per span.
 /// Every listed frequency within 0.5%, with its kind, in order.
 #[test]
+#[allow(clippy::approx_constant)] // 3.14 Hz is a frequency of Table 2, not π
 fn table2_hinged_3_5_7_spans() {
     let cases: [(usize, Vec<(f64, ModeKind)>); 3] = [
         (3, vec![(2.28, L), (2.84, V), (2.92, L), (3.64, V)]),
@@ -225,7 +226,7 @@ fn sec42_multi_unit_degenerate_fundamentals() {
 /// against `simple_beam_frequency_hz` (physics.md §4.6, §5.1) under mesh refinement with 2, 4,
 /// 8, 16 and 32 elements. Hermite cubic bending with consistent mass converges in the
 /// eigenvalues as h^4: the observed order log2(e_h / e_{h/2}) must lie in [3.5, 4.5] wherever
-/// the mesh resolves the mode (at least 4 elements per half wave on the coarser mesh) and both
+/// the mesh resolves the mode (at least 2 elements per half wave on the coarser mesh) and both
 /// errors are above round-off (1e-10).
 #[test]
 fn simple_beam_frequencies_and_convergence_order() {
@@ -270,14 +271,14 @@ fn simple_beam_frequencies_and_convergence_order() {
                 e.map(|x| format!("{x:.2e}")),
                 orders.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>()
             );
-            // the finest mesh reproduces the closed form
+            // the finest mesh (8 elements per half wave for n = 4) reproduces the closed form
             assert!(
-                e[4] < 1e-6,
+                e[4] < 1e-4,
                 "{name} n = {n}: error {:e} with 32 elements",
                 e[4]
             );
             for k in 0..4 {
-                let resolved = meshes[k] >= 4 * n;
+                let resolved = meshes[k] >= 2 * n;
                 if resolved && e[k] > 1e-10 && e[k + 1] > 1e-10 {
                     checked += 1;
                     assert!(
@@ -291,7 +292,7 @@ fn simple_beam_frequencies_and_convergence_order() {
             }
         }
     }
-    assert!(checked >= 8, "only {checked} orders checked");
+    assert!(checked >= 20, "only {checked} orders checked");
 }
 
 /// Continuous straight deck (radius None), hinged at every support, Sec. 4.3 section (56 m
@@ -344,48 +345,143 @@ fn continuous_beam_frequency_factors() {
     }
 }
 
+/// Reference for the in-plane (radial/tangential) modes of a curved simple span, independent of
+/// the FE: Rayleigh-Ritz on the exact extensible Euler-Bernoulli arch functional of physics.md
+/// §5.4, U = ½∫[EA(v' + u/R)² + EI_lat(u'' − v'/R)²] ds, T = ½∫m(u̇² + v̇²) ds, with
+/// u = v = 0 at both ends (radial and tangential restraint) and rotation free. Basis: u, v =
+/// sin(jπs/L), j = 1..n_sine, plus s(L−s) and s(L−s)(2s−L) for u (the natural condition
+/// u'' = v'/R at the ends is not met by the sines alone). 5-point Gauss on 400 cells. Returns
+/// the lowest frequency, Hz. Converged to ~1e-6 relative with n_sine = 40.
+fn arch_in_plane_ritz_hz(l: f64, r: f64, ea: f64, ei: f64, m: f64, n_sine: usize) -> f64 {
+    const GAUSS: [(f64, f64); 5] = [
+        (-0.906_179_845_938_664, 0.236_926_885_056_189),
+        (-0.538_469_310_105_683, 0.478_628_670_499_366),
+        (0.0, 0.568_888_888_888_889),
+        (0.538_469_310_105_683, 0.478_628_670_499_366),
+        (0.906_179_845_938_664, 0.236_926_885_056_189),
+    ];
+    let nu = n_sine + 2; // u functions, then n_sine v functions
+    let n = nu + n_sine;
+    let mut k = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut mm = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let cells = 400;
+    let h = l / cells as f64;
+    // per basis function at a point: (radial u, tangential v, strain ε, curvature change κ)
+    let mut f = vec![[0.0; 4]; n];
+    for c in 0..cells {
+        for (x, w) in GAUSS {
+            let s = (c as f64 + 0.5 + 0.5 * x) * h;
+            let wt = w * 0.5 * h;
+            for j in 0..n_sine {
+                let a = (j + 1) as f64 * PI / l;
+                let (sn, cs) = (a * s).sin_cos();
+                f[j] = [sn, 0.0, sn / r, -a * a * sn];
+                f[nu + j] = [0.0, sn, a * cs, -a * cs / r];
+            }
+            let p1 = s * (l - s) / (l * l);
+            let p2 = s * (l - s) * (2.0 * s - l) / l.powi(3);
+            f[n_sine] = [p1, 0.0, p1 / r, -2.0 / (l * l)];
+            f[n_sine + 1] = [p2, 0.0, p2 / r, (6.0 * l - 12.0 * s) / l.powi(3)];
+            for i in 0..n {
+                for j in 0..n {
+                    k[(i, j)] += wt * (ea * f[i][2] * f[j][2] + ei * f[i][3] * f[j][3]);
+                    mm[(i, j)] += wt * m * (f[i][0] * f[j][0] + f[i][1] * f[j][1]);
+                }
+            }
+        }
+    }
+    let li = mm.cholesky().unwrap().l().try_inverse().unwrap();
+    let a = &li * k * li.transpose();
+    let a = (&a + a.transpose()) * 0.5;
+    let lam = a.symmetric_eigen().eigenvalues.min();
+    lam.sqrt() / (2.0 * PI)
+}
+
 /// Small-radius curved simple span, Sec. 4.1 section (L = 32 m arc, E = 28.25 GPa,
 /// G = E/2.4, m = 22.4 t/m, J_m = 32 150 kg m, I_vert = 4.11 m^4, I_lat = 8.75 m^4,
-/// J = 12.87 m^4, A = 8.96 m^2), R = 100 m and 50 m, 16 and 64 elements: the lowest
-/// vertical-torsion coupled frequency against `curved_beam_out_of_plane_hz` (Vlasov 2x2,
-/// w = β = 0 at the ends) and the first lateral (arch-stiffened) frequency against
-/// `curved_beam_in_plane_hz` (tangential motion restrained at both ends), physics.md §5.4,
-/// within 0.5%.
+/// J = 12.87 m^4, A = 8.96 m^2), R = 100 m and 50 m, 16 and 64 elements (physics.md §5.4):
+///
+/// * the lowest vertical-torsion coupled frequency against `curved_beam_out_of_plane_hz`
+///   (Vlasov 2x2, w = β = 0 at the ends; the FE restrains w and the twist at the supports and
+///   leaves the flexural rotations free), within 0.5%;
+/// * the first lateral (in-plane, arch-stiffened) frequency against `curved_beam_in_plane_hz`
+///   within 0.5% at R = 100 m, and against the converged Ritz solution of the exact arch
+///   functional (`arch_in_plane_ritz_hz`, same boundary conditions as the FE and the formula:
+///   radial and tangential motion restrained at both ends) within 0.5% (16 elements) and
+///   0.05% (64 elements) at both radii.
+///
+/// At R = 50 m (L/R = 0.64) the closed form misses the 0.5% target: FE 10.8155 Hz (16 el),
+/// 10.8383 (64 el), 10.8398 (256 el) against the formula's 10.8982 Hz. The FE converges to the
+/// Ritz continuum value 10.8399 Hz, so the boundary conditions agree; the 0.54% excess is the
+/// formula's own first-order error (one-term shape, curvature terms of the bending energy and
+/// tangential inertia neglected). The test asserts that explanation instead of the target.
 #[test]
 fn curved_beam_small_radius_against_closed_forms() {
     for radius in [100.0, 50.0] {
-        for ne in [16usize, 64] {
+        let base = BridgeSpec {
+            radius: Some(radius),
+            ..BridgeSpec::paper_sec41()
+        };
+        let s = base.section();
+        let (out_lo, _) = curved_beam_out_of_plane_hz(
+            1,
+            base.span_length,
+            radius,
+            s.ei_vertical,
+            s.gj,
+            s.mass,
+            s.torsional_mass,
+        )
+        .unwrap();
+        let in_plane =
+            curved_beam_in_plane_hz(1, base.span_length, radius, s.ei_lateral, s.ea, s.mass)
+                .unwrap();
+        let ritz = arch_in_plane_ritz_hz(base.span_length, radius, s.ea, s.ei_lateral, s.mass, 40);
+        let ritz_coarse =
+            arch_in_plane_ritz_hz(base.span_length, radius, s.ea, s.ei_lateral, s.mass, 20);
+        assert!(rel(ritz_coarse, ritz) < 2e-5, "Ritz not converged");
+        let formula_error = rel(in_plane, ritz);
+        println!(
+            "R = {radius} m: in-plane formula {in_plane:.4} Hz vs Ritz continuum {ritz:.4} Hz \
+             ({:+.3}%)",
+            100.0 * (in_plane - ritz) / ritz
+        );
+        let mut prev_err = f64::INFINITY;
+        for (ne, tol_ritz) in [(16usize, 0.005), (64, 0.0005)] {
             let spec = BridgeSpec {
-                radius: Some(radius),
                 elements_per_span: ne,
-                ..BridgeSpec::paper_sec41()
+                ..base.clone()
             };
-            let s = spec.section();
             let ms = lowest(&spec, 6);
             print_modes(&format!("R = {radius}, {ne} el"), &ms);
-            let (out_lo, _) = curved_beam_out_of_plane_hz(
-                1,
-                spec.span_length,
-                radius,
-                s.ei_vertical,
-                s.gj,
-                s.mass,
-                s.torsional_mass,
-            )
-            .unwrap();
-            let in_plane =
-                curved_beam_in_plane_hz(1, spec.span_length, radius, s.ei_lateral, s.ea, s.mass)
-                    .unwrap();
             let fv = of_kind(&ms, V)[0];
             let fl = of_kind(&ms, L)[0];
             println!(
                 "R = {radius} m, {ne} el: out-of-plane FE {fv:.4} vs 2x2 {out_lo:.4} ({:+.3}%), \
-                 in-plane FE {fl:.4} vs formula {in_plane:.4} ({:+.3}%)",
+                 in-plane FE {fl:.4} vs formula {in_plane:.4} ({:+.3}%), vs Ritz ({:+.3}%)",
                 100.0 * (fv - out_lo) / out_lo,
-                100.0 * (fl - in_plane) / in_plane
+                100.0 * (fl - in_plane) / in_plane,
+                100.0 * (fl - ritz) / ritz
             );
-            assert!(rel(fv, out_lo) < 0.005, "out of plane R = {radius}");
-            assert!(rel(fl, in_plane) < 0.005, "in plane R = {radius}");
+            assert!(
+                rel(fv, out_lo) < 0.005,
+                "out of plane R = {radius}, {ne} el"
+            );
+            assert!(
+                rel(fl, ritz) < tol_ritz,
+                "in plane vs Ritz R = {radius}, {ne} el"
+            );
+            assert!(
+                rel(fl, ritz) < prev_err,
+                "no convergence toward the continuum"
+            );
+            prev_err = rel(fl, ritz);
+            if radius >= 100.0 {
+                assert!(rel(fl, in_plane) < 0.005, "in plane R = {radius}, {ne} el");
+            } else {
+                // the formula, not the FE, is off by more than the target
+                assert!(formula_error > 0.005 && rel(fl, in_plane) > 0.005);
+            }
         }
     }
 }
@@ -474,7 +570,6 @@ fn total_mass_is_m_times_length() {
         let section = spec.section();
         let chord_sum: f64 = model.elements.iter().map(|e| e.length).sum();
         let ml = spec.mass_per_length * chord_sum;
-        assert!(rel(chord_sum, spec.total_length()) < 2.0 * (2.0 / radius).powi(2) / 24.0);
         let heading = |s: f64| s / radius;
         for dir in 0..3 {
             let mut total = 0.0;
@@ -500,7 +595,11 @@ fn total_mass_is_m_times_length() {
             assert!(rel(total, ml) < 1e-12, "dir {dir}: {total} vs {ml}");
         }
         assert!(rel(model.total_mass(), ml) < 1e-12);
-        assert!(rel(model.total_mass(), spec.mass_per_length * spec.span_length) < 1e-6);
+        // against m L along the arc: the chords are shorter by (Δs/R)²/24
+        let chord_deficit = (2.0 / radius).powi(2) / 24.0;
+        assert!(
+            rel(model.total_mass(), spec.mass_per_length * spec.span_length) < 1.01 * chord_deficit
+        );
     }
 }
 
@@ -533,10 +632,22 @@ fn rayleigh_hits_target_at_both_anchor_modes() {
 // Eigen-solvers
 // ---------------------------------------------------------------------------------------------
 
+/// Relative residual ‖Kφ − λMφ‖ / ‖Kφ‖ of an eigenpair.
+fn residual(model: &BridgeModel, lam: f64, phi: &[f64]) -> f64 {
+    let n = model.n_free;
+    let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
+    model.K.mul_vec(phi, &mut kx);
+    model.M.mul_vec(phi, &mut mx);
+    let r: f64 = kx.iter().zip(&mx).map(|(a, b)| (a - lam * b).powi(2)).sum();
+    let k: f64 = kx.iter().map(|a| a * a).sum();
+    (r / k).sqrt()
+}
+
 /// Sec. 4.3 7-span continuous deck, hinged, R = 5000 m, 28 elements per span (1 150 free
 /// DOFs): the lowest 30 modes by shift-invert Lanczos equal the dense generalized solution
-/// within 1e-8 relative in frequency, and the shapes agree (|φ_lᵀ M φ_d| = 1 within 1e-6 for
-/// modes separated from their neighbours by more than 0.1%).
+/// within 1e-8 relative in frequency, both have relative residuals ‖Kφ − λMφ‖/‖Kφ‖ below 1e-8,
+/// and the shapes agree (|φ_lᵀ M φ_d| = 1 within 1e-6 for modes separated from their
+/// neighbours by more than 0.1%).
 #[test]
 fn lanczos_matches_dense_on_7_span_deck() {
     let model = build(&BridgeSpec::paper_sec43(7, Supports::Hinged));
@@ -552,6 +663,10 @@ fn lanczos_matches_dense_on_7_span_deck() {
         let (fl, fd) = (lz[k].0.sqrt(), de[k].0.sqrt());
         worst = worst.max(rel(fl, fd));
         assert!(rel(fl, fd) < 1e-8, "mode {}: {fl} vs {fd}", k + 1);
+        for (name, (lam, phi)) in [("Lanczos", &lz[k]), ("dense", &de[k])] {
+            let r = residual(&model, *lam, phi);
+            assert!(r < 1e-8, "{name} mode {}: relative residual {r:e}", k + 1);
+        }
         let separated = (k == 0 || rel(de[k].0, de[k - 1].0) > 1e-3)
             && (k + 1 == count || rel(de[k + 1].0, de[k].0) > 1e-3);
         if separated {

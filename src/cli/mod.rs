@@ -1,6 +1,7 @@
 //! The `vbisweep` command line: thin wrappers over the library. Printing and progress bars
 //! live here only.
 
+use crate::analytical;
 use crate::bridge::modal::{modes, ModeSelection};
 use crate::bridge::BridgeModel;
 use crate::error::Result;
@@ -176,6 +177,17 @@ pub fn run(cli: Cli) -> Result<i32> {
     }
 }
 
+/// Resonance speeds (Eq. 17, i = 1..3) and cancellation speeds (Eq. 18, i = 2..4), km/h.
+fn critical_speeds(f_hz: f64, car_length: f64, span: f64) -> (Vec<f64>, Vec<f64>) {
+    let res = (1..=3)
+        .filter_map(|i| analytical::resonance_speed_kmh(f_hz, car_length, i).ok())
+        .collect();
+    let can = (2..=4)
+        .filter_map(|i| analytical::cancellation_speed_kmh(f_hz, span, i).ok())
+        .collect();
+    (res, can)
+}
+
 fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool) -> Result<i32> {
     let doc = sa.load()?;
     let spec = scenario::bridge_spec(&doc)?;
@@ -207,14 +219,9 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
                     },
                 });
                 if let Some(d) = car_length {
-                    o["resonance_speeds_kmh"] = (1..=3)
-                        .map(|k| 3.6 * m.frequency_hz * d / k as f64)
-                        .collect::<Vec<_>>()
-                        .into();
-                    o["cancellation_speeds_kmh"] = (2..=4)
-                        .map(|k| 3.6 * 2.0 * m.frequency_hz * span / (2 * k - 1) as f64)
-                        .collect::<Vec<_>>()
-                        .into();
+                    let (res, can) = critical_speeds(m.frequency_hz, d, span);
+                    o["resonance_speeds_kmh"] = res.into();
+                    o["cancellation_speeds_kmh"] = can.into();
                 }
                 o
             })
@@ -251,17 +258,9 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
                 m.kind.name()
             );
             if let Some(d) = car_length {
-                let res: Vec<String> = (1..=3)
-                    .map(|k| format!("{:.1}", 3.6 * m.frequency_hz * d / k as f64))
-                    .collect();
-                let can: Vec<String> = (2..=4)
-                    .map(|k| {
-                        format!(
-                            "{:.1}",
-                            3.6 * 2.0 * m.frequency_hz * span / (2 * k - 1) as f64
-                        )
-                    })
-                    .collect();
+                let (res, can) = critical_speeds(m.frequency_hz, d, span);
+                let res: Vec<String> = res.iter().map(|v| format!("{v:.1}")).collect();
+                let can: Vec<String> = can.iter().map(|v| format!("{v:.1}")).collect();
                 print!("  {:>24}  {:>24}", res.join(" "), can.join(" "));
             }
             println!();
