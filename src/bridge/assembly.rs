@@ -16,7 +16,9 @@
 
 #![allow(non_snake_case)]
 
-use super::frame_element::{local_mass, local_stiffness, point_rows, Mat12, Vec12};
+use super::frame_element::{
+    local_mass, local_stiffness, point_rows, point_rows_derivatives, Mat12, Vec12,
+};
 use super::{BridgeSpec, Layout, Supports};
 use crate::error::{Error, Result};
 use crate::math::SymBanded;
@@ -365,6 +367,26 @@ impl BridgeModel {
             el.to_nodal(&r.lateral),
             el.to_nodal(&r.twist),
         ]
+    }
+
+    /// The rows of [`BridgeModel::rows_at`] (lateral at the rail head, vertical at the track
+    /// centre, twist — in that order, the wheelset's (y, z, φ)) and their first and second
+    /// derivatives along the deck: `[order][row]`.
+    pub fn contact_rows_at(&self, p: DeckPoint) -> [[Vec12; 3]; 3] {
+        let el = &self.elements[p.element];
+        let r = point_rows_derivatives(
+            p.xi,
+            el.length,
+            self.spec.track_eccentricity,
+            self.spec.rail_height,
+        );
+        r.map(|o| {
+            [
+                el.to_nodal(&o.lateral),
+                el.to_nodal(&o.vertical),
+                el.to_nodal(&o.twist),
+            ]
+        })
     }
 
     /// Rows for the displacement of the girder axis itself: vertical and radial (no offsets).

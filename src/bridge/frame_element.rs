@@ -168,26 +168,35 @@ pub struct PointRows {
 
 /// Rows at ξ for an element of length `l`, lateral offset `e` and height `h` (physics.md §3.6).
 pub fn point_rows(xi: f64, l: f64, e: f64, h: f64) -> PointRows {
+    point_rows_derivatives(xi, l, e, h)[0]
+}
+
+/// The rows of [`point_rows`] and their first and second derivatives along the element axis
+/// (`[value, d/dx, d²/dx²]`), for the moving-contact terms W′ and W″ of Eq. (13) in [seed].
+pub fn point_rows_derivatives(xi: f64, l: f64, e: f64, h: f64) -> [PointRows; 3] {
     let hm = Hermite::at(xi, l);
-    let mut vertical = Vec12::zeros();
-    let mut lateral = Vec12::zeros();
-    let mut twist = Vec12::zeros();
     let sgn_v = [1.0, -1.0, 1.0, -1.0];
-    for a in 0..4 {
-        vertical[VER[a]] = sgn_v[a] * hm.n[a];
-        lateral[LAT[a]] = hm.n[a];
+    let shapes = [hm.n, hm.d1, hm.d2];
+    let twist_shapes = [[1.0 - xi, xi], [-1.0 / l, 1.0 / l], [0.0, 0.0]];
+    let mut out = [PointRows {
+        vertical: Vec12::zeros(),
+        lateral: Vec12::zeros(),
+        twist: Vec12::zeros(),
+    }; 3];
+    for (order, rows) in out.iter_mut().enumerate() {
+        let n = shapes[order];
+        for a in 0..4 {
+            rows.vertical[VER[a]] = sgn_v[a] * n[a];
+            rows.lateral[LAT[a]] = n[a];
+        }
+        let nt = twist_shapes[order];
+        for a in 0..2 {
+            rows.twist[TX[a]] = nt[a];
+            rows.vertical[TX[a]] += e * nt[a];
+            rows.lateral[TX[a]] -= h * nt[a];
+        }
     }
-    let nt = [1.0 - xi, xi];
-    for a in 0..2 {
-        twist[TX[a]] = nt[a];
-        vertical[TX[a]] += e * nt[a];
-        lateral[TX[a]] -= h * nt[a];
-    }
-    PointRows {
-        vertical,
-        lateral,
-        twist,
-    }
+    out
 }
 
 #[cfg(test)]

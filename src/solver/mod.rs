@@ -5,6 +5,7 @@
 pub mod moving_force;
 pub mod newmark;
 pub mod prepared;
+pub mod vbi;
 
 pub use moving_force::MovingForceRun;
 pub use newmark::Newmark;

@@ -75,18 +75,12 @@ impl Plan {
             ));
         }
         let keys: Vec<String> = spec.axes.iter().flat_map(|a| a.keys.clone()).collect();
-        let sources: Vec<String> = spec
-            .axes
-            .iter()
-            .flat_map(|a| {
-                let src = if a.origin == "--axis" {
-                    "--axis".to_string()
-                } else {
-                    format!("{} ({})", spec.base.file(), a.origin)
-                };
-                a.keys.iter().map(move |_| src.clone())
-            })
-            .collect();
+        let sources = key_sources(&spec);
+        // Without axes the only job is the base scenario: an invalid base is a malformed file
+        // (exit 2), not a failed job, just as with axes (where every probe below would fail).
+        if spec.axes.is_empty() {
+            scenario::resolve(&spec.base)?;
+        }
         // Each value must be valid on its own.
         let mut offset = 0;
         for a in &spec.axes {
@@ -180,7 +174,8 @@ impl Plan {
             .keys
             .iter()
             .zip(&job.values)
-            .map(|(k, v)| (k.clone(), v.clone(), "sweep axis".to_string()))
+            .zip(key_origins(&self.spec))
+            .map(|((k, v), src)| (k.clone(), v.clone(), src))
             .collect();
         let s_b = apply(&mut doc, &assignments)?;
         Ok((doc, s_b))
@@ -254,6 +249,32 @@ impl Plan {
         })
         .to_string()
     }
+}
+
+/// Where each flattened axis key was declared, for messages: `file (sweep.axis[i])` or
+/// `--axis`.
+fn key_sources(spec: &SweepSpec) -> Vec<String> {
+    spec.axes
+        .iter()
+        .flat_map(|a| {
+            let src = if a.origin == "--axis" {
+                "--axis".to_string()
+            } else {
+                format!("{} ({})", spec.base.file(), a.origin)
+            };
+            a.keys.iter().map(move |_| src.clone())
+        })
+        .collect()
+}
+
+/// The declaring axis of each flattened key (`sweep.axis[i]` or `--axis`), naming the source
+/// in the messages of failed jobs. Unlike [`key_sources`] it leaves out the file path, so the
+/// jobs table does not depend on where the sweep file was read from.
+fn key_origins(spec: &SweepSpec) -> Vec<String> {
+    spec.axes
+        .iter()
+        .flat_map(|a| a.keys.iter().map(move |_| a.origin.clone()))
+        .collect()
 }
 
 fn set_speed_from_s_b(sc: &mut Scenario, s_b: f64, group: &BridgeGroup) -> Result<()> {

@@ -107,7 +107,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
     let chunks = shard_chunks(n_chunks, opts.shard);
     let suffix = shard_suffix(opts.shard);
     let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| out_dir_error(out, &e))?;
     let parts = out.join(format!("parts{suffix}"));
     let final_jobs = out.join(format!("jobs{suffix}.parquet"));
     if final_jobs.exists() && !opts.resume {
@@ -128,15 +128,24 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
              pass --resume to complete it)",
         ));
     }
-    std::fs::create_dir_all(&parts).map_err(|e| Error::io(&parts, e))?;
-    // Leftover temp files of a killed run.
-    if let Ok(rd) = std::fs::read_dir(&parts) {
-        for e in rd.flatten() {
-            if e.file_name()
-                .to_string_lossy()
-                .ends_with(crate::output::TEMP_SUFFIX)
-            {
-                let _ = std::fs::remove_file(e.path());
+    std::fs::create_dir_all(&parts).map_err(|e| out_dir_error(&parts, &e))?;
+    // Leftover temp files of a killed run: any in the parts directory, and those of this run's
+    // final tables and manifest in the output directory (a kill while the final tables were
+    // being streamed leaves e.g. `bridge.parquet.<pid>.<n>.tmp`).
+    let own_prefixes: Vec<String> = ["jobs", "bridge", "timings"]
+        .iter()
+        .map(|n| format!("{n}{suffix}.parquet."))
+        .chain(std::iter::once(format!("manifest{suffix}.json.")))
+        .collect();
+    for (dir, all) in [(&parts, true), (out, false)] {
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            for e in rd.flatten() {
+                let name = e.file_name().to_string_lossy().to_string();
+                if name.ends_with(crate::output::TEMP_SUFFIX)
+                    && (all || own_prefixes.iter().any(|p| name.starts_with(p.as_str())))
+                {
+                    let _ = std::fs::remove_file(e.path());
+                }
             }
         }
     }
@@ -172,6 +181,28 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
             }
         }
     } else {
+        // A finished run: resuming is a no-op, but only for this very sweep (or shard).
+        let (t, _) = read_table(&final_jobs)?;
+        let expected = chunks
+            .clone()
+            .flat_map(|c| &plan.jobs[c * chunk..((c + 1) * chunk).min(n_jobs)]);
+        let ids_match = match t.column("job_id") {
+            Some(ColumnData::Str(ids)) => {
+                ids.len() == shard_jobs && ids.iter().zip(expected).all(|(a, j)| *a == j.id)
+            }
+            _ => false,
+        };
+        if !ids_match {
+            return Err(Error::output(
+                &final_jobs,
+                format!(
+                    "holds the finished tables of a different sweep ({} jobs; this one has {}); \
+                     use a new --out",
+                    t.num_rows(),
+                    shard_jobs
+                ),
+            ));
+        }
         resumed = shard_jobs;
     }
 
@@ -262,6 +293,16 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         wall_s,
         tables,
     })
+}
+
+/// The output directory (given with `--out`) cannot be created.
+fn out_dir_error(dir: &Path, e: &std::io::Error) -> Error {
+    Error::input(
+        "--out",
+        "out",
+        dir.display(),
+        format!("a directory that can be created and written ({e})"),
+    )
 }
 
 fn metadata(plan: &Plan, chunk: usize, shard: Option<(usize, usize)>) -> Vec<(String, String)> {
@@ -565,7 +606,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>> {
     ];
     md_out.sort_by_key(|(k, _)| order.iter().position(|o| o == k).unwrap_or(usize::MAX));
 
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| out_dir_error(out, &e))?;
     let mut written = Vec::new();
     for (i, name) in ["jobs", "bridge", "timings"].iter().enumerate() {
         let all = Table::concat(&parts[i])?;

@@ -164,6 +164,24 @@ impl SweepSpec {
                         "each key on one axis only (duplicate axis)",
                     ));
                 }
+                // train.s_b sets the speed: together with a train.speed_kmh axis one of the
+                // two would be silently ignored (and the jobs would repeat with equal ids).
+                let conflict = match k.as_str() {
+                    S_B_KEY => Some("train.speed_kmh"),
+                    "train.speed_kmh" => Some(S_B_KEY),
+                    _ => None,
+                };
+                if let Some(other) = conflict.filter(|o| seen.contains(o)) {
+                    return Err(Error::input(
+                        file,
+                        format!("{}.key", a.origin),
+                        k,
+                        format!(
+                            "no axis on both train.s_b and train.speed_kmh (both set the speed; \
+                             {other} is already an axis)"
+                        ),
+                    ));
+                }
                 seen.push(k);
             }
         }
@@ -362,11 +380,11 @@ fn range_values(
     integer: bool,
 ) -> Result<Vec<toml::Value>> {
     let xs: Vec<f64> = match (step, count) {
-        (Some(_), Some(_)) => {
+        (Some(h), Some(c)) => {
             return Err(Error::input(
                 file,
                 format!("{origin}.step"),
-                "(given with count)",
+                format!("{h} (given with count = {c})"),
                 "either step or count, not both",
             ))
         }

@@ -1,0 +1,134 @@
+//! The tables read by pyarrow: schema (names, types, non-nullable), row counts, row groups,
+//! footer key-value metadata and values of a small sweep (tests/fixtures/sec41_small.toml:
+//! 2 radii x 11 speeds, one midspan observation point).
+//!
+//! Needs `python3` with pyarrow. Without it the test is skipped with a note, unless the
+//! environment variable `CI` is set (CI installs pyarrow), where it fails.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::Path;
+use std::process::Command;
+
+const CHECK: &str = r#"
+import json, math, sys
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+out, version = sys.argv[1], sys.argv[2]
+N, POINTS, CHUNK = 22, 1, 8
+radii = [1000.0, 3000.0]
+speeds = [200.0 + 20.0 * i for i in range(11)]
+
+f64, i64, u64, s, b = pa.float64(), pa.int64(), pa.uint64(), pa.string(), pa.bool_()
+schemas = {
+    "jobs": [("job_index", u64), ("job_id", s), ("status", s), ("message", s),
+             ("bridge.radius_m", f64), ("train.speed_kmh", f64),
+             ("speed_kmh", f64), ("f_vertical_hz", f64), ("f_lateral_hz", f64),
+             ("s_b_vertical", f64), ("s_b_lateral", f64), ("peak_deck_accel_m_s2", f64),
+             ("deck_accel_limit_m_s2", f64), ("deck_accel_exceeded", b),
+             ("bridge_modes_used", i64), ("steps", i64)],
+    "bridge": [("job_index", u64), ("job_id", s), ("point", i64), ("span", i64)]
+              + [(n, f64) for n in ["s_m", "peak_vertical_disp_m", "peak_radial_disp_m",
+                                    "static_vertical_disp_m", "pseudo_static_radial_disp_m",
+                                    "impact_factor_vertical", "impact_factor_radial",
+                                    "peak_vertical_accel_m_s2",
+                                    "residual_vertical_amplitude_m",
+                                    "residual_radial_amplitude_m"]],
+    "timings": [("job_index", u64), ("job_id", s), ("wall_time_s", f64)],
+}
+rows = {"jobs": N, "bridge": N * POINTS, "timings": N}
+tables = {}
+for name, want in schemas.items():
+    path = f"{out}/{name}.parquet"
+    t = pq.read_table(path)
+    got = [(f.name, f.type) for f in t.schema]
+    assert got == want, f"{name}: schema {got} != {want}"
+    assert all(not f.nullable for f in t.schema), f"{name}: nullable fields {t.schema}"
+    assert t.num_rows == rows[name], f"{name}: {t.num_rows} rows, expected {rows[name]}"
+    assert all(t.column(i).null_count == 0 for i in range(t.num_columns)), name
+    f = pq.ParquetFile(path)
+    assert f.metadata.num_row_groups == math.ceil(N / CHUNK), \
+        f"{name}: {f.metadata.num_row_groups} row groups"
+    md = {k.decode(): v.decode() for k, v in pq.read_metadata(path).metadata.items()}
+    assert md["vbisweep.version"] == version, md["vbisweep.version"]
+    assert md["vbisweep.total_jobs"] == str(N), md["vbisweep.total_jobs"]
+    assert md["vbisweep.chunk_jobs"] == str(CHUNK), md["vbisweep.chunk_jobs"]
+    assert md["vbisweep.shard"] == "all", md["vbisweep.shard"]
+    spec = json.loads(md["vbisweep.spec"])
+    assert spec["axes"] == [{"keys": ["bridge.radius_m"], "values": [radii]},
+                            {"keys": ["train.speed_kmh"], "values": [speeds]}], spec["axes"]
+    assert spec["base"]["bridge"]["span_length_m"] == 32.0, spec["base"]["bridge"]
+    assert spec["base"]["train"]["cars"] == 2, spec["base"]["train"]
+    assert "sweep" not in spec["base"], sorted(spec["base"])
+    tables[name] = t.to_pydict()
+
+j, br, tm = tables["jobs"], tables["bridge"], tables["timings"]
+assert j["job_index"] == list(range(N))
+assert j["status"] == ["ok"] * N and j["message"] == [""] * N
+assert j["bridge.radius_m"] == [r for r in radii for _ in speeds]
+assert j["train.speed_kmh"] == speeds * 2
+for v, want in zip(j["speed_kmh"], j["train.speed_kmh"]):
+    assert abs(v - want) <= 1e-9 * want, (v, want)
+for v, f, sb in zip(j["speed_kmh"], j["f_vertical_hz"], j["s_b_vertical"]):
+    assert abs(sb - v / 3.6 / (f * 32.0)) <= 1e-12, (v, f, sb)
+assert len(set(j["job_id"])) == N and all(len(i) == 16 for i in j["job_id"])
+assert br["job_index"] == list(range(N)) and br["job_id"] == j["job_id"]
+assert br["point"] == [0] * N and br["span"] == [1] * N and br["s_m"] == [16.0] * N
+assert all(w > 0 and math.isfinite(w) for w in br["peak_vertical_disp_m"])
+assert all(w > 0 for w in br["static_vertical_disp_m"])
+assert tm["job_id"] == j["job_id"] and all(t > 0 for t in tm["wall_time_s"])
+print(f"pyarrow {pa.__version__}: schema, {N} jobs, {N * POINTS} bridge rows, metadata ok")
+"#;
+
+fn pyarrow_available() -> bool {
+    Command::new("python3")
+        .args(["-c", "import pyarrow.parquet"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn pyarrow_reads_the_tables() {
+    if !pyarrow_available() {
+        if std::env::var_os("CI").is_some() {
+            panic!("CI is set but `python3 -c \"import pyarrow\"` fails: install pyarrow");
+        }
+        eprintln!(
+            "note: interop test skipped: python3 with pyarrow not found (pip install pyarrow)"
+        );
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let sweep = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/sec41_small.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_vbisweep"))
+        .arg("run")
+        .arg(&sweep)
+        .arg("--out")
+        .arg(&out)
+        .args(["--chunk", "8", "--quiet"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let py = Command::new("python3")
+        .args(["-c", CHECK])
+        .arg(&out)
+        .arg(env!("CARGO_PKG_VERSION"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&py.stdout);
+    assert!(
+        py.status.success(),
+        "pyarrow check failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&py.stderr)
+    );
+    eprintln!("{}", stdout.trim());
+}
