@@ -12,11 +12,12 @@
 //! | [`math`] | banded symmetric matrices, banded Cholesky, dense eigen (faer) |
 //! | [`bridge`] | curved deck of 3D frame elements, supports, Rayleigh damping, modes |
 //! | [`analytical`] | closed forms: beam frequencies, moving loads, critical speeds (Eqs. 17-24) |
-//! | [`vehicle`] | trains of axles, Eurocode HSLM-A trains |
-//! | [`solver`] | Newmark time integration, moving-force trains on the modal or FE bridge |
+//! | [`vehicle`] | trains of axles, HSLM-A trains, vehicle parameter files, the 31-DOF multibody vehicle and its modes |
+//! | [`solver`] | Newmark integration, moving forces and rigid-contact VBI on the modal or FE bridge |
 //! | [`scenario`] | TOML scenario files, `--set` overrides, validation |
 //! | [`simulation`] | run one job: prepare, integrate, reduce (no I/O, no threads) |
 //! | [`sweep`] | sweep files, planner, rayon runner, resume, shards, merge |
+//! | [`reduce`] | running-safety and comfort indices (Sperling) |
 //! | [`output`] | tidy tables to and from Parquet, atomic files |
 //! | [`cli`] | the `vbisweep` command line |
 //!
@@ -39,6 +40,7 @@ pub mod cli;
 pub mod error;
 pub mod math;
 pub mod output;
+pub mod reduce;
 pub mod scenario;
 pub mod simulation;
 pub mod solver;

@@ -2,11 +2,50 @@
 //! No I/O and no threads here.
 
 use crate::error::Result;
+use crate::reduce::{sperling, RideDirection};
 use crate::scenario::{Scenario, VehicleModel};
+use crate::solver::vbi::{CarModel, CarRecord, VbiRun};
 use crate::solver::{MovingForceRun, Newmark, ObsHistory, ObsResult, PreparedBridge};
-use crate::units::ms_to_kmh;
+use crate::units::{ms_to_kmh, G};
 use crate::vehicle::hslm::hslm;
+use crate::vehicle::modal::{vehicle_modes, VehicleModeKind};
+use crate::vehicle::multibody::{Multibody, CONSTRAINED_DOFS_RIGID, FREE_DOFS_RIGID};
+use crate::vehicle::params::VehicleParams;
+use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
+
+/// Vehicle results of one car.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CarOutcome {
+    /// Car number from the front (1-based).
+    pub car: usize,
+    /// Peak |car-body lateral acceleration|, m/s².
+    pub peak_car_accel_lateral_m_s2: f64,
+    /// Peak |car-body vertical acceleration|, m/s².
+    pub peak_car_accel_vertical_m_s2: f64,
+    /// Peak |car-body roll acceleration|, rad/s².
+    pub peak_car_accel_roll_rad_s2: f64,
+    /// Peak |car-body yaw acceleration|, rad/s².
+    pub peak_car_accel_yaw_rad_s2: f64,
+    /// Peak |car-body pitch acceleration|, rad/s².
+    pub peak_car_accel_pitch_rad_s2: f64,
+    /// Largest wheel load, N.
+    pub max_wheel_load_n: f64,
+    /// Smallest wheel load, N.
+    pub min_wheel_load_n: f64,
+    /// Static wheel load P₀, N.
+    pub static_wheel_load_n: f64,
+    /// Largest derailment coefficient Q/P (Q = λ_T/2 against the less loaded wheel).
+    pub derailment_coefficient: f64,
+    /// Wheel unloading rate (P₀ − P_min)/P₀.
+    pub wheel_unloading_rate: f64,
+    /// Largest |lateral wheelset force|, N.
+    pub peak_lateral_wheelset_force_n: f64,
+    /// Sperling ride index, vertical.
+    pub sperling_vertical: f64,
+    /// Sperling ride index, lateral.
+    pub sperling_lateral: f64,
+}
 
 /// Everything a job reports.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -21,6 +60,11 @@ pub struct JobOutcome {
     pub s_b_vertical: f64,
     /// S^B = v/(f L) for the first lateral mode.
     pub s_b_lateral: f64,
+    /// The five lowest car-body frequencies of the vehicle on rigid track, Hz (empty for moving
+    /// forces; one value for the sprung mass).
+    pub vehicle_frequencies_hz: Vec<f64>,
+    /// S^V = v/(f^V L) for those frequencies (Eq. 24 in [seed]).
+    pub s_v: Vec<f64>,
     /// Number of bridge modes kept in the modal form (all DOFs in the FE form).
     pub bridge_modes_used: usize,
     /// Number of time steps.
@@ -31,8 +75,13 @@ pub struct JobOutcome {
     pub deck_accel_limit_m_s2: f64,
     /// Whether the limit is exceeded.
     pub deck_accel_exceeded: bool,
+    /// Rigid-contact consistency check (see [`crate::solver::vbi::VbiOutcome`]), m; NaN for
+    /// moving forces.
+    pub constraint_drift_m: f64,
     /// Results per observation point.
     pub points: Vec<ObsResult>,
+    /// Results per car (sprung-mass and multibody vehicles).
+    pub cars: Vec<CarOutcome>,
 }
 
 /// Key identifying the shared bridge work of a scenario (bridge, observation points, modal
@@ -51,6 +100,124 @@ pub fn prepare(sc: &Scenario) -> Result<PreparedBridge> {
     PreparedBridge::new(&sc.bridge, &sc.observe, sc.solver.modal_cutoff_hz)
 }
 
+/// Wheelset positions of the multibody car, m ahead of its centre, front first.
+fn wheel_x(p: &VehicleParams) -> Vec<f64> {
+    vec![p.l_c + p.l_t, p.l_c - p.l_t, -p.l_c + p.l_t, -p.l_c - p.l_t]
+}
+
+/// The 31-DOF multibody car at speed `v` on the scenario's curve.
+pub fn multibody_car(
+    p: &VehicleParams,
+    v: f64,
+    radius: Option<f64>,
+    nm: &Newmark,
+) -> Result<CarModel> {
+    let mb = Multibody::new(p, v, radius)?;
+    CarModel::new(
+        &mb.m,
+        &mb.damping(),
+        &mb.stiffness(),
+        &mb.f0,
+        &FREE_DOFS_RIGID,
+        &CONSTRAINED_DOFS_RIGID,
+        wheel_x(p),
+        p.b,
+        p.r_0,
+        [Some(0), Some(1), Some(2), Some(3), Some(4)],
+        v,
+        nm,
+    )
+}
+
+/// Suspended-mass stiffness, damping and mass per axle of the sprung-mass model: the car body
+/// and bogie shares m_s = M_c/4 + M_t/2 on the primary (2 k_pz) and secondary (k_sz) springs in
+/// series, with the dashpots likewise in series.
+pub fn sprung_mass_per_axle(p: &VehicleParams) -> (f64, f64, f64) {
+    let ms = p.m_c / 4.0 + p.m_t / 2.0;
+    let (kp, ks) = (2.0 * p.k_pz, p.k_sz);
+    let k = kp * ks / (kp + ks);
+    let (cp, cs) = (2.0 * p.c_pz, p.c_sz);
+    let c = if cp + cs > 0.0 {
+        cp * cs / (cp + cs)
+    } else {
+        0.0
+    };
+    (ms, k, c)
+}
+
+/// The sprung-mass car: four suspended masses (vertical DOF each) over four wheelsets whose
+/// y, z, φ ride the rails. The lateral mass of each axle group moves with its wheelset; the
+/// centrifugal force of the suspended mass acts at the car-body CG height (roll moment on the
+/// wheelset).
+pub fn sprung_mass_car(
+    p: &VehicleParams,
+    v: f64,
+    radius: Option<f64>,
+    nm: &Newmark,
+) -> Result<CarModel> {
+    let (ms, k, c) = sprung_mass_per_axle(p);
+    let n = 16;
+    let mut m = DMatrix::zeros(n, n);
+    let mut kk = DMatrix::zeros(n, n);
+    let mut cc = DMatrix::zeros(n, n);
+    let mut f0 = DVector::zeros(n);
+    let ac = v * v * radius.map_or(0.0, |r| 1.0 / r);
+    for a in 0..4 {
+        let (zs, yw, zw, fw) = (a, 4 + 3 * a, 5 + 3 * a, 6 + 3 * a);
+        m[(zs, zs)] = ms;
+        m[(yw, yw)] = ms + p.m_w;
+        m[(zw, zw)] = p.m_w;
+        m[(fw, fw)] = p.i_wx;
+        for (i, j, s) in [(zs, zs, 1.0), (zs, zw, -1.0), (zw, zs, -1.0), (zw, zw, 1.0)] {
+            kk[(i, j)] += s * k;
+            cc[(i, j)] += s * c;
+        }
+        f0[zs] = -ms * G;
+        f0[zw] = -p.m_w * G;
+        f0[yw] = -(ms + p.m_w) * ac;
+        f0[fw] = ms * ac * (p.car_height() - p.r_0);
+    }
+    let cons: Vec<usize> = (4..16).collect();
+    CarModel::new(
+        &m,
+        &cc,
+        &kk,
+        &f0,
+        &[0, 1, 2, 3],
+        &cons,
+        wheel_x(p),
+        p.b,
+        p.r_0,
+        [None, Some(0), None, None, None],
+        v,
+        nm,
+    )
+}
+
+fn car_outcome(k: usize, r: &CarRecord, dt: f64) -> CarOutcome {
+    let p0 = r.static_wheel_load;
+    CarOutcome {
+        car: k + 1,
+        peak_car_accel_lateral_m_s2: r.peak_car_accel[0],
+        peak_car_accel_vertical_m_s2: r.peak_car_accel[1],
+        peak_car_accel_yaw_rad_s2: r.peak_car_accel[2],
+        peak_car_accel_roll_rad_s2: r.peak_car_accel[3],
+        peak_car_accel_pitch_rad_s2: r.peak_car_accel[4],
+        max_wheel_load_n: r.max_wheel_load,
+        min_wheel_load_n: r.min_wheel_load,
+        static_wheel_load_n: p0,
+        derailment_coefficient: r.max_derailment,
+        wheel_unloading_rate: if p0 > 0.0 {
+            (p0 - r.min_wheel_load) / p0
+        } else {
+            f64::NAN
+        },
+        peak_lateral_wheelset_force_n: r.max_lateral_force,
+        sperling_vertical: sperling(&r.accel_vertical, dt, RideDirection::Vertical),
+        sperling_lateral: sperling(&r.accel_lateral, dt, RideDirection::Lateral),
+    }
+}
+
 /// Run one job on a prepared bridge (which must come from [`prepare`] on a scenario with the
 /// same [`bridge_key`]).
 pub fn simulate(
@@ -60,39 +227,75 @@ pub fn simulate(
 ) -> Result<JobOutcome> {
     let newmark = Newmark::new(sc.solver.dt, sc.solver.gamma, sc.solver.beta)?;
     let train = &sc.train;
-    let h = train.hslm.as_deref().and_then(hslm);
-    let axles = train.axles(h);
-    let points = match sc.vehicle {
-        VehicleModel::MovingForce => {
+    let v = train.speed;
+    let l = sc.bridge.span_length;
+    let (points, cars, drift, steps, vehicle_f) = match (sc.vehicle.model, &sc.vehicle.params) {
+        (VehicleModel::MovingForce, _) | (_, None) => {
+            let h = train.hslm.as_deref().and_then(hslm);
+            let axles = train.axles(h);
             let run = MovingForceRun {
                 bridge,
                 axles: &axles,
-                speed: train.speed,
+                speed: v,
                 newmark,
                 form: sc.solver.form,
                 free_vibration: sc.solver.free_vibration,
                 static_correction: sc.solver.static_correction,
             };
-            run.run(history)?
+            let steps = ((run.exit_time() + sc.solver.free_vibration) / newmark.dt).ceil() as usize;
+            (run.run(history)?, Vec::new(), f64::NAN, steps, Vec::new())
+        }
+        (model, Some(p)) => {
+            let (car, freqs) = if model == VehicleModel::Multibody3d {
+                let f: Vec<f64> = vehicle_modes(p)?
+                    .iter()
+                    .filter(|m| {
+                        !matches!(m.kind, VehicleModeKind::Bogie | VehicleModeKind::Wheelset)
+                    })
+                    .take(5)
+                    .map(|m| m.frequency_hz)
+                    .collect();
+                (multibody_car(p, v, sc.bridge.radius, &newmark)?, f)
+            } else {
+                let (ms, k, _) = sprung_mass_per_axle(p);
+                let f = (k / ms).sqrt() / (2.0 * std::f64::consts::PI);
+                (sprung_mass_car(p, v, sc.bridge.radius, &newmark)?, vec![f])
+            };
+            let run = VbiRun {
+                bridge,
+                form: sc.solver.form,
+                car: &car,
+                car_offsets: (0..train.cars)
+                    .map(|k| k as f64 * train.car_length)
+                    .collect(),
+                speed: v,
+                newmark,
+                free_vibration: sc.solver.free_vibration,
+                keep_histories: true,
+            };
+            let out = run.run()?;
+            let cars = out
+                .cars
+                .iter()
+                .enumerate()
+                .map(|(k, r)| car_outcome(k, r, out.dt))
+                .collect();
+            (out.points, cars, out.constraint_drift, out.steps, freqs)
         }
     };
-    let steps = {
-        let last = axles.last().map_or(0.0, |a| a.offset);
-        let t_end = (sc.bridge.total_length() + last) / train.speed + sc.solver.free_vibration;
-        (t_end / newmark.dt).ceil() as usize
-    };
-    let l = sc.bridge.span_length;
     let peak_acc = points
         .iter()
         .map(|p| p.peak_vertical_accel_m_s2)
         .fold(0.0, f64::max);
     let limit = sc.bridge.track.acceleration_limit();
     Ok(JobOutcome {
-        speed_kmh: ms_to_kmh(train.speed),
+        speed_kmh: ms_to_kmh(v),
         f_vertical_hz: bridge.f_vertical_hz,
         f_lateral_hz: bridge.f_lateral_hz,
-        s_b_vertical: train.speed / (bridge.f_vertical_hz * l),
-        s_b_lateral: train.speed / (bridge.f_lateral_hz * l),
+        s_b_vertical: v / (bridge.f_vertical_hz * l),
+        s_b_lateral: v / (bridge.f_lateral_hz * l),
+        s_v: vehicle_f.iter().map(|f| v / (f * l)).collect(),
+        vehicle_frequencies_hz: vehicle_f,
         bridge_modes_used: match sc.solver.form {
             crate::solver::BridgeForm::Modal => bridge.modes.len(),
             crate::solver::BridgeForm::Fe => bridge.model.n_free,
@@ -101,6 +304,8 @@ pub fn simulate(
         peak_deck_accel_m_s2: peak_acc,
         deck_accel_limit_m_s2: limit,
         deck_accel_exceeded: peak_acc > limit,
+        constraint_drift_m: drift,
         points,
+        cars,
     })
 }

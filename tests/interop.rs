@@ -27,7 +27,10 @@ schemas = {
              ("speed_kmh", f64), ("f_vertical_hz", f64), ("f_lateral_hz", f64),
              ("s_b_vertical", f64), ("s_b_lateral", f64), ("peak_deck_accel_m_s2", f64),
              ("deck_accel_limit_m_s2", f64), ("deck_accel_exceeded", b),
-             ("bridge_modes_used", i64), ("steps", i64)],
+             ("bridge_modes_used", i64), ("steps", i64)]
+            + [(f"f_vehicle_{k}_hz", f64) for k in range(1, 6)]
+            + [(f"s_v_{k}", f64) for k in range(1, 6)]
+            + [("constraint_drift_m", f64)],
     "bridge": [("job_index", u64), ("job_id", s), ("point", i64), ("span", i64)]
               + [(n, f64) for n in ["s_m", "peak_vertical_disp_m", "peak_radial_disp_m",
                                     "static_vertical_disp_m", "pseudo_static_radial_disp_m",
@@ -35,9 +38,18 @@ schemas = {
                                     "peak_vertical_accel_m_s2",
                                     "residual_vertical_amplitude_m",
                                     "residual_radial_amplitude_m"]],
+    "vehicles": [("job_index", u64), ("job_id", s), ("car", i64)]
+              + [(n, f64) for n in ["peak_car_accel_lateral_m_s2", "peak_car_accel_vertical_m_s2",
+                                    "peak_car_accel_roll_rad_s2", "peak_car_accel_yaw_rad_s2",
+                                    "peak_car_accel_pitch_rad_s2", "max_wheel_load_n",
+                                    "min_wheel_load_n", "static_wheel_load_n",
+                                    "derailment_coefficient", "wheel_unloading_rate",
+                                    "peak_lateral_wheelset_force_n", "sperling_vertical",
+                                    "sperling_lateral"]],
     "timings": [("job_index", u64), ("job_id", s), ("wall_time_s", f64)],
 }
-rows = {"jobs": N, "bridge": N * POINTS, "timings": N}
+# moving forces: the vehicles table holds its schema and no rows
+rows = {"jobs": N, "bridge": N * POINTS, "vehicles": 0, "timings": N}
 tables = {}
 for name, want in schemas.items():
     path = f"{out}/{name}.parquet"
@@ -48,7 +60,7 @@ for name, want in schemas.items():
     assert t.num_rows == rows[name], f"{name}: {t.num_rows} rows, expected {rows[name]}"
     assert all(t.column(i).null_count == 0 for i in range(t.num_columns)), name
     f = pq.ParquetFile(path)
-    assert f.metadata.num_row_groups == math.ceil(N / CHUNK), \
+    assert f.metadata.num_row_groups == (math.ceil(N / CHUNK) if rows[name] else 0), \
         f"{name}: {f.metadata.num_row_groups} row groups"
     md = {k.decode(): v.decode() for k, v in pq.read_metadata(path).metadata.items()}
     assert md["vbisweep.version"] == version, md["vbisweep.version"]

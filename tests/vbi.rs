@@ -5,7 +5,7 @@
 use nalgebra::{DMatrix, DVector};
 use vbisweep::bridge::{BridgeSpec, Layout, Supports};
 use vbisweep::solver::vbi::{CarModel, VbiRun};
-use vbisweep::solver::{Newmark, PreparedBridge};
+use vbisweep::solver::{BridgeForm, Newmark, PreparedBridge};
 use vbisweep::units::G;
 
 /// The fully coupled sprung-mass benchmark of physics.md §5.3 (after DanielCanteroNTNU/VBI-2D):
@@ -52,6 +52,7 @@ fn sprung_mass(mv: f64, kv: f64, cv: f64, speed: f64, nm: &Newmark) -> CarModel 
         &[1, 2, 3],
         vec![0.0],
         0.75,
+        0.0,
         [None, Some(0), None, None, None],
         speed,
         nm,
@@ -131,6 +132,10 @@ fn oracle(l: f64, ei: f64, mb: f64, mv: f64, kv: f64, cv: f64, v: f64, modes: us
 }
 
 fn engine(cv: f64, dt: f64) -> ([f64; 3], f64) {
+    engine_form(cv, dt, BridgeForm::Modal)
+}
+
+fn engine_form(cv: f64, dt: f64, form: BridgeForm) -> ([f64; 3], f64) {
     let spec = benchmark_bridge();
     let pb = PreparedBridge::new(&spec, &[12.5], 400.0).unwrap();
     let nm = Newmark::average_acceleration(dt).unwrap();
@@ -138,6 +143,7 @@ fn engine(cv: f64, dt: f64) -> ([f64; 3], f64) {
     let car = sprung_mass(5750.0, 1595e3, cv, v, &nm);
     let run = VbiRun {
         bridge: &pb,
+        form,
         car: &car,
         car_offsets: vec![0.0],
         speed: v,
@@ -202,4 +208,22 @@ fn moving_contact_terms_are_consistent_second_order() {
         o1 > 1.8 && o2 > 1.8,
         "orders {o1} {o2}: expected at least second order"
     );
+}
+
+/// The direct FE form of the coupled solver gives the same sprung-mass response as the modal
+/// form (and hence the oracle), within 0.5%.
+#[test]
+fn sprung_mass_fe_form_agrees_with_modal_form() {
+    let (m, _) = engine_form(40e3, 5e-4, BridgeForm::Modal);
+    let (f, _) = engine_form(40e3, 5e-4, BridgeForm::Fe);
+    for k in 0..3 {
+        let err = (m[k] - f[k]).abs() / m[k];
+        assert!(
+            err < 5e-3,
+            "quantity {k}: modal {} vs FE {} ({:.3}%)",
+            m[k],
+            f[k],
+            100.0 * err
+        );
+    }
 }

@@ -369,16 +369,17 @@ impl BridgeModel {
         ]
     }
 
-    /// The rows of [`BridgeModel::rows_at`] (lateral at the rail head, vertical at the track
-    /// centre, twist — in that order, the wheelset's (y, z, φ)) and their first and second
-    /// derivatives along the deck: `[order][row]`.
-    pub fn contact_rows_at(&self, p: DeckPoint) -> [[Vec12; 3]; 3] {
+    /// The constraint rows of a wheelset at `p` — the lateral displacement of the wheelset
+    /// centre, which sits `wheel_radius` above the rail head (v − (h_r + r₀) θ_x), the vertical
+    /// displacement at the track centre (w + e θ_x) and the twist θ_x: the wheelset's (y, z, φ) —
+    /// and their first and second derivatives along the deck: `[order][row]`.
+    pub fn contact_rows_at(&self, p: DeckPoint, wheel_radius: f64) -> [[Vec12; 3]; 3] {
         let el = &self.elements[p.element];
         let r = point_rows_derivatives(
             p.xi,
             el.length,
             self.spec.track_eccentricity,
-            self.spec.rail_height,
+            self.spec.rail_height + wheel_radius,
         );
         r.map(|o| {
             [

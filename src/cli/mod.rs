@@ -200,6 +200,35 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
         None => ModeSelection::Count(count),
     };
     let ms = modes(&model, sel)?;
+    // Vehicle modes when the scenario names a sprung-mass or multibody vehicle.
+    let vehicle = match scenario::train_spec(&doc)? {
+        Some(t) => scenario::vehicle_spec(&doc, &t)?.params.filter(|_| {
+            doc.get("vehicle.model")
+                .and_then(|v| v.as_str())
+                .is_some_and(|m| m == "multibody-3d")
+        }),
+        None => None,
+    };
+    let vmodes = match &vehicle {
+        Some(p) => crate::vehicle::modal::vehicle_modes(p)?,
+        None => Vec::new(),
+    };
+    let vehicle_rows: Vec<serde_json::Value> = vmodes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            serde_json::json!({
+                "index": i + 1,
+                "frequency_hz": m.frequency_hz,
+                "kind": m.kind.as_str(),
+                "dominant_dof": m.dominant_dof,
+                "damping_ratio": m.damping_ratio,
+                "resonance_speeds_kmh": (1..=3)
+                    .filter_map(|k| analytical::vehicle_resonance_speed_kmh(m.frequency_hz, spec.span_length, k).ok())
+                    .collect::<Vec<_>>(),
+            })
+        })
+        .collect();
     let car_length = doc
         .get("train.car_length_m")
         .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)));
@@ -231,6 +260,7 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
             "bridge": spec,
             "dofs": model.n_free,
             "bridge_modes": rows,
+            "vehicle_modes": vehicle_rows,
         });
         println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
     } else {
@@ -264,6 +294,35 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
                 print!("  {:>24}  {:>24}", res.join(" "), can.join(" "));
             }
             println!();
+        }
+    }
+    if !json && !vmodes.is_empty() {
+        println!(
+            "vehicle modes on rigid track ({}), Eq. (19) speeds for L = {} m:",
+            vehicle.as_ref().map_or("", |p| p.name.as_str()),
+            spec.span_length
+        );
+        println!(
+            "{:>4} {:>10}  {:<16} {:<14} {:>6}  {:>24}",
+            "mode", "f (Hz)", "kind", "dominant DOF", "zeta", "v_res i=1,2,3 (km/h)"
+        );
+        for (i, m) in vmodes.iter().enumerate() {
+            let v: Vec<String> = (1..=3)
+                .filter_map(|k| {
+                    analytical::vehicle_resonance_speed_kmh(m.frequency_hz, spec.span_length, k)
+                        .ok()
+                })
+                .map(|x| format!("{x:.1}"))
+                .collect();
+            println!(
+                "{:>4} {:>10.4}  {:<16} {:<14} {:>6.3}  {:>24}",
+                i + 1,
+                m.frequency_hz,
+                m.kind.as_str(),
+                m.dominant_dof,
+                m.damping_ratio,
+                v.join(" ")
+            );
         }
     }
     Ok(0)
@@ -346,6 +405,38 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
                 p.residual_vertical_amplitude_m,
                 p.residual_radial_amplitude_m
             );
+        }
+        if !out.cars.is_empty() {
+            println!(
+                "{:>4} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8} {:>7} {:>7}",
+                "car",
+                "a_y m/s2",
+                "a_z m/s2",
+                "roll r/s2",
+                "yaw r/s2",
+                "pitch r/s2",
+                "P_max kN",
+                "P_min kN",
+                "Q/P",
+                "W_z",
+                "W_y"
+            );
+            for c in &out.cars {
+                println!(
+                    "{:>4} {:>10.4} {:>10.4} {:>10.5} {:>10.5} {:>10.5} {:>8.1} {:>8.1} {:>8.4} {:>7.3} {:>7.3}",
+                    c.car,
+                    c.peak_car_accel_lateral_m_s2,
+                    c.peak_car_accel_vertical_m_s2,
+                    c.peak_car_accel_roll_rad_s2,
+                    c.peak_car_accel_yaw_rad_s2,
+                    c.peak_car_accel_pitch_rad_s2,
+                    c.max_wheel_load_n / 1e3,
+                    c.min_wheel_load_n / 1e3,
+                    c.derailment_coefficient,
+                    c.sperling_vertical,
+                    c.sperling_lateral
+                );
+            }
         }
         println!(
             "peak deck acceleration {:.3} m/s2 against the EN 1990 limit {} m/s2: {}",

@@ -13,6 +13,7 @@ use crate::bridge::{BridgeSpec, Layout, Supports, TrackType};
 use crate::error::{Error, Result};
 use crate::solver::{BridgeForm, Newmark, SolverSpec};
 use crate::vehicle::hslm::hslm;
+use crate::vehicle::params::VehicleParams;
 use crate::vehicle::{AxleLayout, TrainSpec};
 
 /// Top-level tables a scenario may contain.
@@ -167,6 +168,22 @@ pub fn check_tables(doc: &Doc) -> Result<()> {
 pub enum VehicleModel {
     /// Axles as moving forces (weights and centrifugal forces).
     MovingForce,
+    /// One suspended mass per axle on a spring-dashpot over its wheelset (vertical), with the
+    /// wheelset riding the rails (rigid contact).
+    SprungMass,
+    /// The seed's 31-DOF multibody vehicle with rigid wheel-rail contact.
+    Multibody3d,
+}
+
+/// The vehicle part of a scenario.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct VehicleSpec {
+    /// Model.
+    pub model: VehicleModel,
+    /// Parameter set (sprung-mass and multibody models), with `damping_scale` applied.
+    pub params: Option<VehicleParams>,
+    /// Factor on all suspension damping (the seed's C^V vs 0.1 C^V).
+    pub damping_scale: f64,
 }
 
 /// A fully resolved scenario: everything one job needs.
@@ -176,8 +193,8 @@ pub struct Scenario {
     pub bridge: BridgeSpec,
     /// Train.
     pub train: TrainSpec,
-    /// Vehicle model.
-    pub vehicle: VehicleModel,
+    /// Vehicle model and parameters.
+    pub vehicle: VehicleSpec,
     /// Solver settings.
     pub solver: SolverSpec,
     /// Observation points (arc positions, m); midspans of every span by default.
@@ -324,6 +341,71 @@ pub fn solver_spec(doc: &Doc) -> Result<SolverSpec> {
     })
 }
 
+/// Read the `[vehicle]` table.
+pub fn vehicle_spec(doc: &Doc, train: &TrainSpec) -> Result<VehicleSpec> {
+    let v = doc.section("vehicle")?;
+    let model_name = v.string_or("model", "moving-force")?;
+    let model = match model_name.as_str() {
+        "moving-force" => VehicleModel::MovingForce,
+        "sprung-mass" => VehicleModel::SprungMass,
+        "multibody-3d" => VehicleModel::Multibody3d,
+        _ => {
+            return Err(v.err(
+                "model",
+                &model_name,
+                "one of moving-force, sprung-mass, multibody-3d",
+            ))
+        }
+    };
+    let params_name = v.string_or("params", "ice-trailer")?;
+    let damping_scale = v.non_negative_or("damping_scale", 1.0)?;
+    v.finish()?;
+    let params = if model == VehicleModel::MovingForce {
+        None
+    } else {
+        if train.hslm.is_some() {
+            return Err(v.err(
+                "model",
+                &model_name,
+                "moving-force with an HSLM train (HSLM trains are load models)",
+            ));
+        }
+        let base = std::path::Path::new(doc.file()).parent();
+        let p = VehicleParams::load(&params_name, base).map_err(|e| {
+            v.err(
+                "params",
+                &params_name,
+                &format!(
+                    "a built-in vehicle (ice-trailer, ice-power-car, table1-calibrated) or a \
+                     readable vehicle file ({e})"
+                ),
+            )
+        })?;
+        let p = p
+            .damping_scale(damping_scale)
+            .map_err(|e| v.err("damping_scale", damping_scale, &e.to_string()))?;
+        let needed = 2.0 * (p.l_c + p.l_t);
+        if needed >= train.car_length {
+            return Err(Error::input(
+                doc.source_of("train.car_length_m"),
+                "train.car_length_m",
+                train.car_length,
+                format!(
+                    "a car length longer than the vehicle's outer axle distance {needed} m \
+                     (vehicle `{}`)",
+                    p.name
+                ),
+            ));
+        }
+        Some(p)
+    };
+    Ok(VehicleSpec {
+        model,
+        params,
+        damping_scale,
+    })
+}
+
 /// Resolve a whole scenario for one job.
 pub fn resolve(doc: &Doc) -> Result<Scenario> {
     check_tables(doc)?;
@@ -336,20 +418,7 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
             "a [train] table with at least speed_kmh and car_length_m (or hslm)",
         )
     })?;
-    let v = doc.section("vehicle")?;
-    let model_name = v.string_or("model", "moving-force")?;
-    let vehicle = match model_name.as_str() {
-        "moving-force" => VehicleModel::MovingForce,
-        _ => {
-            return Err(v.err(
-                "model",
-                &model_name,
-                "moving-force (the sprung-mass and multibody-3d vehicles are not available in \
-                 this version)",
-            ))
-        }
-    };
-    v.finish()?;
+    let vehicle = vehicle_spec(doc, &train)?;
     let solver = solver_spec(doc)?;
     let o = doc.section("output")?;
     let observe = match o.raw("observe_m") {

@@ -22,6 +22,7 @@
 
 use super::newmark::Newmark;
 use super::prepared::PreparedBridge;
+use super::BridgeForm;
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
@@ -60,6 +61,8 @@ pub struct CarModel {
     pub wheel_x: Vec<f64>,
     /// Contact half distance b, m.
     pub b: f64,
+    /// Wheel radius r₀, m (height of the wheelset centre above the rail head).
+    pub r0: f64,
     /// Free-DOF indices of the car-body (y, z, ψ, φ, θ) accelerations to record (any may be
     /// `None` for simpler models).
     pub body_dofs: [Option<usize>; 5],
@@ -81,6 +84,7 @@ impl CarModel {
         cons: &[usize],
         wheel_x: Vec<f64>,
         b: f64,
+        r0: f64,
         body_dofs: [Option<usize>; 5],
         speed: f64,
         nm: &Newmark,
@@ -159,6 +163,7 @@ impl CarModel {
             rc0,
             wheel_x,
             b,
+            r0,
             body_dofs,
         })
     }
@@ -171,9 +176,13 @@ impl CarModel {
 
 /// Contact forces of one wheelset from its generalized contact forces (y, z, φ rows):
 /// returns (λ_NL, λ_NR, λ_T) — left and right wheel loads and the lateral resultant, N.
-pub fn wheel_forces(rc: [f64; 3], b: f64) -> [f64; 3] {
+/// The lateral force acts at the contact points, `r0` below the wheelset centre, so the roll
+/// row carries b(λ_NL − λ_NR) + r₀ λ_T (the lateral constraint of physics.md §3.6 taken at the
+/// rail head rather than at the axle).
+pub fn wheel_forces(rc: [f64; 3], b: f64, r0: f64) -> [f64; 3] {
     let [ry, rz, rphi] = rc;
-    [0.5 * (rz + rphi / b), 0.5 * (rz - rphi / b), ry]
+    let diff = (rphi - r0 * ry) / b;
+    [0.5 * (rz + diff), 0.5 * (rz - diff), ry]
 }
 
 /// Per-car peaks and histories collected during a coupled run.
@@ -241,11 +250,13 @@ fn lu_solve_in_place(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
     true
 }
 
-/// A coupled run of identical cars over the modal bridge.
+/// A coupled run of identical cars over the bridge, in modal or direct FE form.
 #[derive(Debug)]
 pub struct VbiRun<'a> {
-    /// Prepared bridge (modal form).
+    /// Prepared bridge.
     pub bridge: &'a PreparedBridge,
+    /// Bridge form: modal coordinates (with static correction of the outputs) or all FE DOFs.
+    pub form: BridgeForm,
     /// The car model (all cars identical).
     pub car: &'a CarModel,
     /// Position of each car's reference (centre) behind that of the first car, m.
@@ -267,14 +278,50 @@ pub struct VbiOutcome {
     pub points: Vec<super::ObsResult>,
     /// Records per car.
     pub cars: Vec<CarRecord>,
-    /// Largest difference, m, between the wheelset translations q_c = B z and the same DOFs
-    /// integrated independently from q̈_c = B z̈ + 2v B′ ż + v² B″ z: a check of the
-    /// moving-contact terms of Eq. (13), O(Δt²).
+    /// Largest difference, m, between the wheelset vertical displacement q_c = B z and the same
+    /// DOF integrated independently from q̈_c = B z̈ + 2v B′ ż + v² B″ z: a check of the
+    /// moving-contact terms of Eq. (13), O(Δt²). (The position-level constraint itself holds
+    /// exactly by elimination. The vertical row is C¹ along the deck for e = 0; with a track
+    /// eccentricity the twist term adds slope jumps at the nodes and the check reads them too.)
     pub constraint_drift: f64,
     /// Number of steps.
     pub steps: usize,
     /// Time step, s.
     pub dt: f64,
+}
+
+/// The state of one car, and of the bridge, at the end of a step of [`VbiRun::run_probed`]
+/// (all at t = `t`, after the bridge and this car have been updated).
+#[derive(Debug)]
+pub struct StepProbe<'s> {
+    /// Step number (1-based).
+    pub step: usize,
+    /// Time, s.
+    pub t: f64,
+    /// Car index (0-based, from the front).
+    pub car: usize,
+    /// Bridge coordinates z (modal amplitudes, or the free FE DOFs in the FE form).
+    pub z: &'s [f64],
+    /// ż.
+    pub zd: &'s [f64],
+    /// z̈.
+    pub zdd: &'s [f64],
+    /// Free vehicle DOFs u_f, in the order of `free` given to [`CarModel::new`].
+    pub uf: &'s [f64],
+    /// u̇_f.
+    pub ufd: &'s [f64],
+    /// ü_f.
+    pub ufdd: &'s [f64],
+    /// Constrained DOFs q_c = B z (wheelset by wheelset y, z, φ; zero on rigid ground).
+    pub qc: &'s [f64],
+    /// q̇_c = B ż + v B′ z.
+    pub qcd: &'s [f64],
+    /// q̈_c = B z̈ + 2v B′ ż + v² B″ z.
+    pub qcdd: &'s [f64],
+    /// Recovered generalized contact forces W_c λ on the constrained DOFs, N, N m.
+    pub rc: &'s [f64],
+    /// Whether each wheelset is on the deck.
+    pub wheel_on: &'s [bool],
 }
 
 struct CarWork {
@@ -297,6 +344,8 @@ struct CarWork {
     tmp_f: V,
     rc: V,
     b: [Vec<f64>; 3],
+    /// Bridge coordinates touched by this car's rows this step (all of them in modal form).
+    active: Vec<usize>,
     on: bool,
     wheel_on: Vec<bool>,
     was_on: Vec<bool>,
@@ -318,13 +367,37 @@ impl VbiRun<'_> {
 
     /// Run.
     pub fn run(&self) -> Result<VbiOutcome> {
+        self.run_probed(None)
+    }
+
+    /// Run, handing the state of every car (and of the bridge) after every step to `probe`
+    /// (tests and diagnostics; [`VbiRun::run`] passes `None`, and a probe does not change the
+    /// results).
+    pub fn run_probed(
+        &self,
+        mut probe: Option<&mut dyn FnMut(&StepProbe<'_>)>,
+    ) -> Result<VbiOutcome> {
         let b = self.bridge;
         let model = &b.model;
         let nm = &self.newmark;
         let v = self.speed;
-        let n = b.modes.len();
+        let modal = self.form == BridgeForm::Modal;
+        let n = if modal { b.modes.len() } else { model.n_free };
         let n_obs = b.obs.len();
         let car = self.car;
+        // FE form: dense effective stiffness K + a0 M + a1 C (the coupled system is solved
+        // densely; meant as the reference form for moderate meshes).
+        let khat_dense = if modal {
+            Vec::new()
+        } else {
+            let khat = model
+                .K
+                .combine(1.0, &model.M, nm.a0)?
+                .combine(1.0, &b.C, nm.a1)?;
+            khat.to_dense()
+        };
+        let mut fe_r1 = vec![0.0; if modal { 0 } else { n }];
+        let mut fe_r2 = vec![0.0; if modal { 0 } else { n }];
         let (nf, nc) = (car.nf, car.nc);
         let nw = car.wheelsets();
         let front = car.wheel_x.first().copied().unwrap_or(0.0);
@@ -336,6 +409,38 @@ impl VbiRun<'_> {
             .iter()
             .map(|m| b.rayleigh.alpha + b.rayleigh.beta * m.omega * m.omega)
             .collect();
+        let n_modes = b.modes.len();
+        // Structural unit of each mode (a multi-unit deck's modes live on one span each): a car
+        // couples only to the modes of the units under its wheels, and the others stay
+        // uncoupled (diagonal) in the step.
+        let mode_unit: Vec<usize> = b
+            .modes
+            .iter()
+            .map(|m| {
+                let (imax, _) = m
+                    .shape
+                    .iter()
+                    .enumerate()
+                    .fold((0, 0.0_f64), |acc, (i, x)| {
+                        if x.abs() > acc.1 {
+                            (i, x.abs())
+                        } else {
+                            acc
+                        }
+                    });
+                model.nodes[model.free_dof_owner[imax].0].unit
+            })
+            .collect();
+        let n_units = model.units.len();
+        let mut unit_modes: Vec<Vec<usize>> = vec![Vec::new(); n_units];
+        for (i, &u) in mode_unit.iter().enumerate() {
+            unit_modes[u].push(i);
+        }
+        let mut active_all: Vec<usize> = Vec::with_capacity(n);
+        let mut is_active = vec![false; n];
+        let mut ared = vec![0.0; n * n];
+        let mut rred = vec![0.0; n];
+        let mut units_on = vec![false; n_units];
         let mut q = vec![0.0; n];
         let mut qd = vec![0.0; n];
         let mut qdd = vec![0.0; n];
@@ -371,6 +476,7 @@ impl VbiRun<'_> {
                 tmp_f: V::zeros(nf),
                 rc: V::zeros(nc),
                 b: [vec![0.0; nc * n], vec![0.0; nc * n], vec![0.0; nc * n]],
+                active: Vec::with_capacity(if modal { n } else { 12 * nw }),
                 on: false,
                 wheel_on: vec![false; nw],
                 was_on: vec![false; nw],
@@ -406,10 +512,19 @@ impl VbiRun<'_> {
                 za[i] = nm.a0 * q[i] + nm.a2 * qd[i] + nm.a3 * qdd[i];
                 zv[i] = nm.a1 * q[i] + nm.a4 * qd[i] + nm.a5 * qdd[i];
             }
-            amat.iter_mut().for_each(|x| *x = 0.0);
-            for i in 0..n {
-                amat[i * n + i] = omega2[i] + nm.a0 + nm.a1 * cmod[i];
-                rhs[i] = za[i] + cmod[i] * zv[i];
+            if modal {
+                amat.iter_mut().for_each(|x| *x = 0.0);
+                for i in 0..n {
+                    amat[i * n + i] = omega2[i] + nm.a0 + nm.a1 * cmod[i];
+                    rhs[i] = za[i] + cmod[i] * zv[i];
+                }
+            } else {
+                amat.copy_from_slice(&khat_dense);
+                model.M.mul_vec(&za, &mut fe_r1);
+                b.C.mul_vec(&zv, &mut fe_r2);
+                for i in 0..n {
+                    rhs[i] = fe_r1[i] + fe_r2[i];
+                }
             }
             for (c, wk) in work.iter_mut().enumerate() {
                 wk.ua.copy_from(&wk.uf);
@@ -424,20 +539,44 @@ impl VbiRun<'_> {
                 for bm in wk.b.iter_mut() {
                     bm.iter_mut().for_each(|x| *x = 0.0);
                 }
+                wk.active.clear();
+                units_on.iter_mut().for_each(|x| *x = false);
                 for w in 0..nw {
                     let s = v * t - self.car_offsets[c] + car.wheel_x[w] - front;
                     wk.wheel_on[w] = false;
                     let Some(p) = model.locate(s) else { continue };
                     wk.wheel_on[w] = true;
                     wk.on = true;
-                    let rows = model.contact_rows_at(p);
+                    let rows = model.contact_rows_at(p, car.r0);
                     let e = p.element;
+                    let el = &model.elements[e];
+                    if modal {
+                        let u = model.nodes[el.nodes[0]].unit;
+                        if !units_on[u] {
+                            units_on[u] = true;
+                            wk.active.extend_from_slice(&unit_modes[u]);
+                        }
+                    } else {
+                        for i in el.dofs.iter().flatten() {
+                            if !wk.active.contains(i) {
+                                wk.active.push(*i);
+                            }
+                        }
+                    }
                     for (order, bm) in wk.b.iter_mut().enumerate() {
                         for k in 0..3 {
                             let row = &rows[order][k];
                             let dst = &mut bm[(3 * w + k) * n..(3 * w + k + 1) * n];
-                            for (mode, d) in dst.iter_mut().enumerate() {
-                                *d = row.dot(&b.elem_modes[e * n + mode]);
+                            if modal {
+                                for (mode, d) in dst.iter_mut().enumerate() {
+                                    *d = row.dot(&b.elem_modes[e * n_modes + mode]);
+                                }
+                            } else {
+                                for (slot, i) in el.dofs.iter().enumerate() {
+                                    if let Some(i) = i {
+                                        dst[*i] += row[slot];
+                                    }
+                                }
                             }
                         }
                     }
@@ -483,7 +622,7 @@ impl VbiRun<'_> {
                 wk.yc.gemv(1.0, &car.e_ainv, &wk.g, 0.0);
                 wk.yc -= &wk.hc;
                 // A += Bᵀ (S₀B + S₁B′ + S₂B″), rhs −= Bᵀ y_c
-                for col in 0..n {
+                for &col in &wk.active {
                     for (o, bc) in wk.bc.iter_mut().enumerate() {
                         for r in 0..nc {
                             bc[r] = wk.b[o][r * n + col];
@@ -492,7 +631,7 @@ impl VbiRun<'_> {
                     wk.tcol.gemv(1.0, &car.s0, &wk.bc[0], 0.0);
                     wk.tcol.gemv(1.0, &car.s1, &wk.bc[1], 1.0);
                     wk.tcol.gemv(1.0, &car.s2, &wk.bc[2], 1.0);
-                    for i in 0..n {
+                    for &i in &wk.active {
                         let mut acc = 0.0;
                         for r in 0..nc {
                             acc += wk.b[0][r * n + i] * wk.tcol[r];
@@ -500,7 +639,7 @@ impl VbiRun<'_> {
                         amat[i * n + col] += acc;
                     }
                 }
-                for i in 0..n {
+                for &i in &wk.active {
                     let mut acc = 0.0;
                     for r in 0..nc {
                         acc += wk.b[0][r * n + i] * wk.yc[r];
@@ -508,7 +647,42 @@ impl VbiRun<'_> {
                     rhs[i] -= acc;
                 }
             }
-            if !lu_solve_in_place(n, &mut amat, &mut rhs) {
+            let solved = if modal {
+                // Coupled block on the active modes, diagonal elsewhere.
+                active_all.clear();
+                is_active.iter_mut().for_each(|x| *x = false);
+                for wk in &work {
+                    if wk.on {
+                        for &i in &wk.active {
+                            if !is_active[i] {
+                                is_active[i] = true;
+                                active_all.push(i);
+                            }
+                        }
+                    }
+                }
+                active_all.sort_unstable();
+                let na = active_all.len();
+                for i in 0..n {
+                    if !is_active[i] {
+                        rhs[i] /= amat[i * n + i];
+                    }
+                }
+                for (a, &i) in active_all.iter().enumerate() {
+                    rred[a] = rhs[i];
+                    for (c, &j) in active_all.iter().enumerate() {
+                        ared[a * na + c] = amat[i * n + j];
+                    }
+                }
+                let ok = lu_solve_in_place(na, &mut ared[..na * na], &mut rred[..na]);
+                for (a, &i) in active_all.iter().enumerate() {
+                    rhs[i] = rred[a];
+                }
+                ok
+            } else {
+                lu_solve_in_place(n, &mut amat, &mut rhs)
+            };
+            if !solved {
                 return Err(Error::numerical(
                     format!("coupled step {step} at t = {t:.4} s"),
                     "singular coupled system",
@@ -561,7 +735,10 @@ impl VbiRun<'_> {
                                 + nm.dt * nm.dt * ((0.5 - nm.beta) * a0 + nm.beta * a1);
                             let v1 = v0 + nm.dt * ((1.0 - nm.gamma) * a0 + nm.gamma * a1);
                             *st = [u1, v1, a1];
-                            if k < 2 {
+                            // Vertical row only: with linear torsion interpolation the twist
+                            // and the lateral row (v − (h_r + r₀) θ_x) have slope jumps at the
+                            // nodes, i.e. velocity jumps that no acceleration integrates.
+                            if k == 1 {
                                 max_resid = max_resid.max((u1 - wk.qc[r]).abs());
                             }
                         } else {
@@ -589,6 +766,24 @@ impl VbiRun<'_> {
                 wk.rc.gemv(1.0, &car.c_cf, &wk.ufd, 1.0);
                 wk.rc.gemv(1.0, &car.k_cf, &wk.uf, 1.0);
                 wk.rc.gemv(1.0, &car.k_cc, &wk.qc, 1.0);
+                if let Some(p) = probe.as_mut() {
+                    p(&StepProbe {
+                        step,
+                        t,
+                        car: c,
+                        z: &q,
+                        zd: &qd,
+                        zdd: &qdd,
+                        uf: wk.uf.as_slice(),
+                        ufd: wk.ufd.as_slice(),
+                        ufdd: wk.ufdd.as_slice(),
+                        qc: wk.qc.as_slice(),
+                        qcd: wk.qcd.as_slice(),
+                        qcdd: wk.qcdd.as_slice(),
+                        rc: wk.rc.as_slice(),
+                        wheel_on: &wk.wheel_on,
+                    });
+                }
                 let rec = &mut records[c];
                 for (d, slot) in car.body_dofs.iter().enumerate() {
                     if let Some(i) = slot {
@@ -605,7 +800,7 @@ impl VbiRun<'_> {
                 }
                 for w in 0..nw {
                     let r3 = [wk.rc[3 * w], wk.rc[3 * w + 1], wk.rc[3 * w + 2]];
-                    let [pl, pr, qt] = wheel_forces(r3, car.b);
+                    let [pl, pr, qt] = wheel_forces(r3, car.b, car.r0);
                     rec.max_wheel_load = rec.max_wheel_load.max(pl.max(pr));
                     rec.min_wheel_load = rec.min_wheel_load.min(pl.min(pr));
                     rec.max_lateral_force = rec.max_lateral_force.max(qt.abs());
@@ -635,17 +830,25 @@ impl VbiRun<'_> {
             let after = t > t_exit;
             for o in 0..n_obs {
                 let mut disp = [0.0; 2];
-                for (qq, dq) in disp.iter_mut().enumerate() {
-                    let phi = &b.phi_obs[o][qq];
-                    let mut d = st_dyn[o][qq];
-                    for i in 0..n {
-                        d += phi[i] * (q[i] - fmodal[i] / omega2[i]);
-                    }
-                    *dq = d;
-                }
                 let mut acc = 0.0;
-                for i in 0..n {
-                    acc += b.phi_obs[o][0][i] * qdd[i];
+                if modal {
+                    for (qq, dq) in disp.iter_mut().enumerate() {
+                        let phi = &b.phi_obs[o][qq];
+                        let mut d = st_dyn[o][qq];
+                        for i in 0..n {
+                            d += phi[i] * (q[i] - fmodal[i] / omega2[i]);
+                        }
+                        *dq = d;
+                    }
+                    for i in 0..n {
+                        acc += b.phi_obs[o][0][i] * qdd[i];
+                    }
+                } else {
+                    let ob = &b.obs[o];
+                    let el = &model.elements[ob.point.element];
+                    let de = el.gather(&q);
+                    disp = [ob.rows[0].dot(&de), ob.rows[1].dot(&de)];
+                    acc = ob.rows[0].dot(&el.gather(&qdd));
                 }
                 if !(disp[0].is_finite() && disp[1].is_finite() && acc.is_finite()) {
                     return Err(Error::numerical(

@@ -53,6 +53,9 @@ pub struct RunSummary {
     pub tables: Vec<PathBuf>,
 }
 
+/// The tables of a run, in the order the jobs table (the completeness marker) comes first.
+pub const TABLES: [&str; 4] = ["jobs", "bridge", "vehicles", "timings"];
+
 /// Default jobs per chunk.
 pub const DEFAULT_CHUNK: usize = 256;
 
@@ -132,7 +135,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
     // Leftover temp files of a killed run: any in the parts directory, and those of this run's
     // final tables and manifest in the output directory (a kill while the final tables were
     // being streamed leaves e.g. `bridge.parquet.<pid>.<n>.tmp`).
-    let own_prefixes: Vec<String> = ["jobs", "bridge", "timings"]
+    let own_prefixes: Vec<String> = TABLES
         .iter()
         .map(|n| format!("{n}{suffix}.parquet."))
         .chain(std::iter::once(format!("manifest{suffix}.json.")))
@@ -224,17 +227,21 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
                 .collect()
         });
         computed += jobs.len();
-        let (jt, bt, tt) = chunk_tables(plan, jobs, &results);
-        write_table(&parts.join(format!("bridge-{c:06}.parquet")), &bt, &md)?;
-        write_table(&parts.join(format!("timings-{c:06}.parquet")), &tt, &md)?;
+        let tabs = chunk_tables(plan, jobs, &results);
         // The jobs part is written last: its presence marks the chunk complete.
-        write_table(&parts.join(format!("jobs-{c:06}.parquet")), &jt, &md)?;
+        for k in [1, 2, 3, 0] {
+            write_table(
+                &parts.join(format!("{}-{c:06}.parquet", TABLES[k])),
+                &tabs[k],
+                &md,
+            )?;
+        }
     }
     progress.finish();
 
     // Final tables, streamed from the parts; jobs last, so its presence means all are complete.
     let mut tables = Vec::new();
-    for name in ["bridge", "timings", "jobs"] {
+    for name in [TABLES[1], TABLES[2], TABLES[3], TABLES[0]] {
         let path = out.join(format!("{name}{suffix}.parquet"));
         if !final_jobs.exists() {
             let mut w = TableWriter::create(&path, &md)?;
@@ -325,10 +332,11 @@ fn metadata(plan: &Plan, chunk: usize, shard: Option<(usize, usize)>) -> Vec<(St
 }
 
 fn empty_table(plan: &Plan, name: &str) -> Table {
-    let (j, b, t) = chunk_tables(plan, &[], &[]);
+    let [j, b, v, t] = chunk_tables(plan, &[], &[]);
     match name {
         "jobs" => j,
         "bridge" => b,
+        "vehicles" => v,
         _ => t,
     }
 }
@@ -383,7 +391,7 @@ fn axis_column(plan: &Plan, k: usize, jobs: &[Job]) -> ColumnData {
     }
 }
 
-fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> (Table, Table, Table) {
+fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> [Table; 4] {
     let mut jt = Table::new();
     jt.push(
         "job_index",
@@ -456,6 +464,19 @@ fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> (Table, Tab
                 .collect(),
         ),
     );
+    for k in 0..5 {
+        jt.push(
+            format!("f_vehicle_{}_hz", k + 1),
+            f(&|o| o.vehicle_frequencies_hz.get(k).copied().unwrap_or(f64::NAN)),
+        );
+    }
+    for k in 0..5 {
+        jt.push(
+            format!("s_v_{}", k + 1),
+            f(&|o| o.s_v.get(k).copied().unwrap_or(f64::NAN)),
+        );
+    }
+    jt.push("constraint_drift_m", f(&|o| o.constraint_drift_m));
 
     // Bridge rows: one per job and observation point.
     let mut ix = Vec::new();
@@ -509,6 +530,61 @@ fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> (Table, Tab
         bt.push(*n, ColumnData::F64(c));
     }
 
+    // Vehicle rows: one per job and car (sprung-mass and multibody vehicles).
+    let mut vix = Vec::new();
+    let mut vids = Vec::new();
+    let mut vcar = Vec::new();
+    let vnames = [
+        "peak_car_accel_lateral_m_s2",
+        "peak_car_accel_vertical_m_s2",
+        "peak_car_accel_roll_rad_s2",
+        "peak_car_accel_yaw_rad_s2",
+        "peak_car_accel_pitch_rad_s2",
+        "max_wheel_load_n",
+        "min_wheel_load_n",
+        "static_wheel_load_n",
+        "derailment_coefficient",
+        "wheel_unloading_rate",
+        "peak_lateral_wheelset_force_n",
+        "sperling_vertical",
+        "sperling_lateral",
+    ];
+    let mut vcols: Vec<Vec<f64>> = vec![Vec::new(); vnames.len()];
+    for (j, r) in jobs.iter().zip(results) {
+        if let Ok(o) = &r.outcome {
+            for c in &o.cars {
+                vix.push(j.index as u64);
+                vids.push(j.id.clone());
+                vcar.push(c.car as i64);
+                let vals = [
+                    c.peak_car_accel_lateral_m_s2,
+                    c.peak_car_accel_vertical_m_s2,
+                    c.peak_car_accel_roll_rad_s2,
+                    c.peak_car_accel_yaw_rad_s2,
+                    c.peak_car_accel_pitch_rad_s2,
+                    c.max_wheel_load_n,
+                    c.min_wheel_load_n,
+                    c.static_wheel_load_n,
+                    c.derailment_coefficient,
+                    c.wheel_unloading_rate,
+                    c.peak_lateral_wheelset_force_n,
+                    c.sperling_vertical,
+                    c.sperling_lateral,
+                ];
+                for (col, v) in vcols.iter_mut().zip(vals) {
+                    col.push(v);
+                }
+            }
+        }
+    }
+    let mut vt = Table::new();
+    vt.push("job_index", ColumnData::U64(vix));
+    vt.push("job_id", ColumnData::Str(vids));
+    vt.push("car", ColumnData::I64(vcar));
+    for (n, c) in vnames.iter().zip(vcols) {
+        vt.push(*n, ColumnData::F64(c));
+    }
+
     let mut tt = Table::new();
     tt.push(
         "job_index",
@@ -522,7 +598,7 @@ fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> (Table, Tab
         "wall_time_s",
         ColumnData::F64(results.iter().map(|r| r.wall_s).collect()),
     );
-    (jt, bt, tt)
+    [jt, bt, vt, tt]
 }
 
 /// Merge shard outputs (`jobs.shard-K-of-N.parquet` etc. in `dirs`) into `out`, checking that
@@ -554,7 +630,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>> {
         )));
     }
     let mut md_ref: Option<Vec<(String, String)>> = None;
-    let mut parts: [Vec<Table>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    let mut parts: [Vec<Table>; 4] = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     for jp in &found {
         let name = jp
             .file_name()
@@ -565,7 +641,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>> {
             .trim_end_matches(".parquet")
             .to_string();
         let dir = jp.parent().unwrap_or(Path::new("."));
-        for (i, t) in ["jobs", "bridge", "timings"].iter().enumerate() {
+        for (i, t) in TABLES.iter().enumerate() {
             let p = dir.join(format!("{t}{suffix}.parquet"));
             let (tab, md) = read_table(&p)?;
             let md: Vec<(String, String)> = md
@@ -608,7 +684,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<PathBuf>> {
 
     std::fs::create_dir_all(out).map_err(|e| out_dir_error(out, &e))?;
     let mut written = Vec::new();
-    for (i, name) in ["jobs", "bridge", "timings"].iter().enumerate() {
+    for (i, name) in TABLES.iter().enumerate() {
         let all = Table::concat(&parts[i])?;
         let idx = match all.column("job_index") {
             Some(ColumnData::U64(v)) => v.clone(),

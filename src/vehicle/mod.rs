@@ -1,4 +1,5 @@
-//! Vehicles and trains: axle layouts, Eurocode HSLM-A trains.
+//! Vehicles and trains: axle layouts, Eurocode HSLM-A trains, vehicle parameter files, the
+//! 31-DOF multibody vehicle on a curved path and its modes on rigid track.
 
 pub mod hslm;
 pub mod modal;

@@ -180,7 +180,7 @@ pub const MAX_WHEEL_RADIUS: f64 = 1.0;
 ///
 /// Spring and damper constants are per side: one element per side per axle box (primary) and
 /// one per side per bogie (secondary), as in the §2.2 data.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct VehicleParams {
     /// Name (from the file's `name`, or the file stem).
     pub name: String,
@@ -515,6 +515,43 @@ impl VehicleParams {
     /// Height of the car body CG above the rail, r_0 + h_3 + h_2 + h_1, m.
     pub fn car_height(&self) -> f64 {
         self.r_0 + self.h_3 + self.h_2 + self.h_1
+    }
+}
+
+/// Built-in vehicle parameter files, by name (the files of `vehicles/`, compiled in).
+pub const BUILTIN: [(&str, &str); 3] = [
+    (
+        "ice-trailer",
+        include_str!("../../vehicles/ice-trailer.toml"),
+    ),
+    (
+        "ice-power-car",
+        include_str!("../../vehicles/ice-power-car.toml"),
+    ),
+    (
+        "table1-calibrated",
+        include_str!("../../vehicles/table1-calibrated.toml"),
+    ),
+];
+
+impl VehicleParams {
+    /// A built-in set by name (`ice-trailer`, `ice-power-car`, `table1-calibrated`), or a file:
+    /// a path as given, else relative to `base_dir` (the scenario's folder).
+    pub fn load(name_or_path: &str, base_dir: Option<&Path>) -> Result<Self> {
+        if let Some((n, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_toml_str(&format!("vehicles/{n}.toml"), text);
+        }
+        let direct = Path::new(name_or_path);
+        if direct.exists() {
+            return Self::from_toml_file(direct);
+        }
+        if let Some(b) = base_dir {
+            let rel = b.join(name_or_path);
+            if rel.exists() {
+                return Self::from_toml_file(rel);
+            }
+        }
+        Self::from_toml_file(direct)
     }
 }
 
