@@ -859,3 +859,36 @@ fn command_line_axes() {
     expect_code(&o, 0);
     assert_same_outputs(&a, &b);
 }
+
+/// `output.history = true` on selected jobs (here by an axis) writes their observation-point
+/// time histories: one row per time step and point, steps matching the jobs table, and the
+/// peak of the history equal to the reduced peak.
+#[test]
+fn selected_jobs_write_time_histories() {
+    let text = fixture_text("sec41_base.toml");
+    let plan = plan_of_text(
+        "sec41_base.toml",
+        &text,
+        &["train.speed_kmh=250,314", "output.history=true,false"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    run_lib(&plan, &out, 2, 256);
+    let jobs = table(&out.join("jobs.parquet"));
+    let steps = i64s(&jobs, "steps");
+    let bridge = table(&out.join("bridge.parquet"));
+    let peaks = f64s(&bridge, "peak_vertical_disp_m");
+    // job order: speed outermost, history inner: jobs 0 and 2 have histories
+    for (job, has) in [(0usize, true), (1, false), (2, true), (3, false)] {
+        let p = out.join("histories").join(format!("job-{job:06}.parquet"));
+        assert_eq!(p.exists(), has, "{}", p.display());
+        if has {
+            let h = table(&p);
+            let t = f64s(&h, "t_s");
+            assert_eq!(t.len() as i64, steps[job] + 1, "rows of job {job}");
+            let w = f64s(&h, "vertical_disp_m");
+            let peak = w.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            assert_eq!(peak.to_bits(), peaks[job].to_bits(), "peak of job {job}");
+        }
+    }
+}

@@ -5,7 +5,7 @@ use crate::analytical;
 use crate::bridge::modal::{modes, ModeSelection};
 use crate::bridge::BridgeModel;
 use crate::error::Result;
-use crate::output::{write_table, ColumnData, Table};
+use crate::output::write_table;
 use crate::scenario::{self, Doc};
 use crate::simulation;
 use crate::solver::ObsHistory;
@@ -335,32 +335,12 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
     let mut hist = history.map(|_| ObsHistory::default());
     let out = simulation::simulate(&sc, &prepared, hist.as_mut())?;
     if let (Some(path), Some(h)) = (history, hist) {
-        let span: Vec<i64> = h
-            .point
-            .iter()
-            .map(|&o| {
-                sc.observe
-                    .get(o)
-                    .map_or(0, |_| prepared.obs[o].span as i64 + 1)
-            })
-            .collect();
-        let mut t = Table::new();
-        t.push("t_s", ColumnData::F64(h.t));
-        t.push(
-            "point",
-            ColumnData::I64(h.point.iter().map(|&p| p as i64).collect()),
-        );
-        t.push("span", ColumnData::I64(span));
-        t.push("vertical_disp_m", ColumnData::F64(h.vertical_disp));
-        t.push("radial_disp_m", ColumnData::F64(h.radial_disp));
-        t.push("vertical_accel_m_s2", ColumnData::F64(h.vertical_accel));
-        t.push("static_vertical_disp_m", ColumnData::F64(h.static_vertical));
-        t.push(
-            "pseudo_static_radial_disp_m",
-            ColumnData::F64(h.pseudo_static_radial),
-        );
         let spec = serde_json::to_string(&sc).unwrap_or_default();
-        write_table(path, &t, &[("vbisweep.scenario".to_string(), spec)])?;
+        write_table(
+            path,
+            &crate::sweep::runner::history_table(&h, &prepared),
+            &[("vbisweep.scenario".to_string(), spec)],
+        )?;
     }
     if json {
         let v = serde_json::json!({ "file": doc.file(), "scenario": sc, "result": out });

@@ -199,6 +199,8 @@ pub struct Scenario {
     pub solver: SolverSpec,
     /// Observation points (arc positions, m); midspans of every span by default.
     pub observe: Vec<f64>,
+    /// Write the time histories of the observation points (`output.history`).
+    pub history: bool,
 }
 
 /// Longest train accepted, m.
@@ -449,6 +451,15 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
         }
         Some(v) => return Err(o.err("observe_m", v, "a non-empty list of arc positions in m")),
     };
+    let history = o.bool_or("history", false)?;
+    if history && vehicle.model != VehicleModel::MovingForce {
+        return Err(o.err(
+            "history",
+            history,
+            "false unless vehicle.model = \"moving-force\" (histories of the coupled vehicle \
+             runs are not written yet)",
+        ));
+    }
     o.finish()?;
     Ok(Scenario {
         bridge,
@@ -456,5 +467,6 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
         vehicle,
         solver,
         observe,
+        history,
     })
 }

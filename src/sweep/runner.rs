@@ -7,6 +7,7 @@ use super::plan::{Job, Plan};
 use crate::error::{Error, Result};
 use crate::output::{read_table, write_json_atomic, write_table, ColumnData, Table, TableWriter};
 use crate::simulation::{self, JobOutcome};
+use crate::solver::{ObsHistory, PreparedBridge};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -64,11 +65,57 @@ struct JobResult {
     wall_s: f64,
 }
 
-fn run_job(plan: &Plan, job: &Job) -> JobResult {
+/// The time histories of a job's observation points as a table (one row per step and point).
+pub fn history_table(h: &ObsHistory, pb: &PreparedBridge) -> Table {
+    let span: Vec<i64> = h
+        .point
+        .iter()
+        .map(|&o| pb.obs.get(o).map_or(0, |p| p.span as i64 + 1))
+        .collect();
+    let mut t = Table::new();
+    t.push("t_s", ColumnData::F64(h.t.clone()));
+    t.push(
+        "point",
+        ColumnData::I64(h.point.iter().map(|&p| p as i64).collect()),
+    );
+    t.push("span", ColumnData::I64(span));
+    t.push("vertical_disp_m", ColumnData::F64(h.vertical_disp.clone()));
+    t.push("radial_disp_m", ColumnData::F64(h.radial_disp.clone()));
+    t.push(
+        "vertical_accel_m_s2",
+        ColumnData::F64(h.vertical_accel.clone()),
+    );
+    t.push(
+        "static_vertical_disp_m",
+        ColumnData::F64(h.static_vertical.clone()),
+    );
+    t.push(
+        "pseudo_static_radial_disp_m",
+        ColumnData::F64(h.pseudo_static_radial.clone()),
+    );
+    t
+}
+
+fn run_job(plan: &Plan, job: &Job, out: &Path) -> JobResult {
     let t0 = Instant::now();
     let outcome = plan
         .scenario(job)
-        .and_then(|(sc, pb)| simulation::simulate(&sc, &pb, None))
+        .and_then(|(sc, pb)| {
+            if sc.history && sc.vehicle.model == crate::scenario::VehicleModel::MovingForce {
+                let mut h = ObsHistory::default();
+                let o = simulation::simulate(&sc, &pb, Some(&mut h))?;
+                let dir = out.join("histories");
+                std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+                write_table(
+                    &dir.join(format!("job-{:06}.parquet", job.index)),
+                    &history_table(&h, &pb),
+                    &[("vbisweep.job_id".to_string(), job.id.clone())],
+                )?;
+                Ok(o)
+            } else {
+                simulation::simulate(&sc, &pb, None)
+            }
+        })
         .map_err(|e| e.to_string());
     JobResult {
         outcome,
@@ -220,7 +267,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         let results: Vec<JobResult> = pool.install(|| {
             jobs.par_iter()
                 .map(|j| {
-                    let r = run_job(plan, j);
+                    let r = run_job(plan, j, out);
                     progress.inc(1);
                     r
                 })
