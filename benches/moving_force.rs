@@ -1,29 +1,39 @@
-//! One moving-force job on the Sec. 4.1 bridge (10 cars, 314 km/h, dt = 1 ms, 1 s free
-//! vibration), prepared bridge outside the timing: modal and direct FE forms.
+//! One moving-force job on the Sec. 4.1 bridge (`sweeps/paper/sec41_simple.toml`: 32 m simple
+//! span, R = 5000 m, 16 elements; ten 25 m cars with bogies, 40 axles; 314 km/h; Δt = 1 ms;
+//! 1 s of free vibration: 4 176 Newmark steps). The bridge is prepared outside the timing loop
+//! (modes, damping, factorizations); `simulate` is timed, once with the modal form (8 modes
+//! with static correction) and once with the direct FE form (94 DOFs, banded).
+//!
+//! Targets on one core: ≤ 2 ms modal, ≤ 20 ms FE. Run with `cargo bench --bench moving_force`.
 
 #![allow(clippy::expect_used)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
 use vbisweep::scenario::{resolve, Doc};
 use vbisweep::simulation::{prepare, simulate};
 
-fn job(c: &mut Criterion) {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/sweeps/paper/sec41_simple.toml"
-    );
+const SEC41: &str = include_str!("../sweeps/paper/sec41_simple.toml");
+
+fn moving_force_job(c: &mut Criterion) {
     for form in ["modal", "fe"] {
-        let mut doc = Doc::load(std::path::Path::new(path)).expect("scenario");
-        doc.apply_set("train.speed_kmh=314").expect("set");
-        doc.apply_set(&format!("solver.bridge_form={form}"))
-            .expect("set");
-        let sc = resolve(&doc).expect("resolve");
-        let pb = prepare(&sc).expect("prepare");
+        let mut doc = Doc::parse("sec41_simple.toml", SEC41).expect("scenario parses");
+        for set in [
+            "train.speed_kmh=314",
+            "train.cars=10",
+            "solver.dt_s=0.001",
+            "solver.free_vibration_s=1.0",
+            &format!("solver.bridge_form=\"{form}\""),
+        ] {
+            doc.apply_set(set).expect("override applies");
+        }
+        let sc = resolve(&doc).expect("scenario resolves");
+        let pb = prepare(&sc).expect("bridge prepares");
         c.bench_function(&format!("sec41_10_cars_314kmh_{form}"), |b| {
-            b.iter(|| simulate(&sc, &pb, None).expect("simulate"))
+            b.iter(|| simulate(black_box(&sc), black_box(&pb), None).expect("job runs"))
         });
     }
 }
 
-criterion_group!(benches, job);
+criterion_group!(benches, moving_force_job);
 criterion_main!(benches);

@@ -325,6 +325,13 @@ pub fn solver_spec(doc: &Doc) -> Result<SolverSpec> {
     }
     let gamma = r.f64_or("newmark_gamma", d.gamma)?;
     let beta = r.f64_or("newmark_beta", d.beta)?;
+    if !(gamma >= 0.5) {
+        return Err(r.err(
+            "newmark_gamma",
+            gamma,
+            "gamma >= 0.5 (unconditionally stable Newmark; average acceleration: 0.5)",
+        ));
+    }
     if let Err(e) = Newmark::new(dt, gamma, beta) {
         return Err(r.err("newmark_beta", beta, &e.to_string()));
     }

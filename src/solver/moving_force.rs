@@ -14,7 +14,8 @@
 //! twist the deck. Modal form: u = Σ φ_n q_n + (u_st − Σ φ_n f_n/ω_n²) (mode-acceleration
 //! static correction, exact static limit for any number of modes); accelerations Σ φ_n q̈_n over
 //! the kept modes. Direct FE form: full M, C, K with the effective stiffness factored once per
-//! bridge and time step.
+//! bridge and time step; the two products M(…) and C(…) of the right-hand side are formed in one
+//! pass over both bands.
 
 #![allow(non_snake_case)]
 
@@ -23,6 +24,7 @@ use super::prepared::PreparedBridge;
 use super::{BridgeForm, ObsHistory, ObsResult};
 use crate::bridge::frame_element::Vec12;
 use crate::error::{Error, Result};
+use crate::math::SymBanded;
 use crate::vehicle::Axle;
 
 /// One moving-force run.
@@ -105,6 +107,12 @@ impl MovingForceRun<'_> {
         } else {
             Some(b.effective_stiffness(nm)?)
         };
+        let bw = model.M.bandwidth();
+        let mc_band = if modal {
+            Vec::new()
+        } else {
+            interleaved_bands(&model.M, &b.C)?
+        };
         let (mut u, mut ud, mut udd, mut f, mut w1, mut w2, mut r1, mut r2) = if modal {
             Default::default()
         } else {
@@ -172,8 +180,7 @@ impl MovingForceRun<'_> {
                     w1[i] = nm.a0 * u[i] + nm.a2 * ud[i] + nm.a3 * udd[i];
                     w2[i] = nm.a1 * u[i] + nm.a4 * ud[i] + nm.a5 * udd[i];
                 }
-                model.M.mul_vec(&w1, &mut r1);
-                b.C.mul_vec(&w2, &mut r2);
+                mul_vec_pair(&mc_band, bw, [&w1, &w2], [&mut r1, &mut r2]);
                 for i in 0..nf {
                     r1[i] += r2[i] + f[i];
                 }
@@ -258,5 +265,53 @@ impl MovingForceRun<'_> {
                 }
             })
             .collect())
+    }
+}
+
+/// The bands of M and C side by side: row i holds (M[i][i − k], C[i][i − k]) for k = 0..=bw,
+/// so that one pass over memory serves both products of the Newmark right-hand side.
+fn interleaved_bands(m: &SymBanded, c: &SymBanded) -> Result<Vec<[f64; 2]>> {
+    let (n, bw) = (m.n(), m.bandwidth());
+    if c.n() != n || c.bandwidth() != bw {
+        return Err(Error::numerical(
+            "moving-force FE form",
+            "mass and damping matrices differ in size or bandwidth",
+        ));
+    }
+    let mut out = vec![[0.0; 2]; n * (bw + 1)];
+    for i in 0..n {
+        for k in 0..=bw.min(i) {
+            out[i * (bw + 1) + k] = [m.get(i, i - k), c.get(i, i - k)];
+        }
+    }
+    Ok(out)
+}
+
+/// y₀ = M x₀ and y₁ = C x₁ for the bands of [`interleaved_bands`], in one pass. Each product
+/// performs exactly the operations of `SymBanded::mul_vec` in the same order (so the results
+/// are bit-identical to two `mul_vec` calls), without bounds checks in the inner loop.
+fn mul_vec_pair(band: &[[f64; 2]], bw: usize, x: [&[f64]; 2], y: [&mut [f64]; 2]) {
+    let [x0, x1] = x;
+    let [y0, y1] = y;
+    y0.fill(0.0);
+    y1.fill(0.0);
+    for (i, row) in band.chunks_exact(bw + 1).enumerate() {
+        let (xi0, xi1) = (x0[i], x1[i]);
+        let mut acc0 = row[0][0] * xi0;
+        let mut acc1 = row[0][1] * xi1;
+        let lo = i - bw.min(i);
+        // k = 1, 2, … pairs with j = i − k: the slices below, read backwards.
+        let lower = row[1..=(i - lo)]
+            .iter()
+            .zip(x0[lo..i].iter().rev().zip(y0[lo..i].iter_mut().rev()))
+            .zip(x1[lo..i].iter().rev().zip(y1[lo..i].iter_mut().rev()));
+        for ((a, (xj0, yj0)), (xj1, yj1)) in lower {
+            acc0 += a[0] * xj0;
+            *yj0 += a[0] * xi0;
+            acc1 += a[1] * xj1;
+            *yj1 += a[1] * xi1;
+        }
+        y0[i] += acc0;
+        y1[i] += acc1;
     }
 }
