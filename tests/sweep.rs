@@ -147,7 +147,7 @@ fn assert_tables_bitwise(a: &Table, b: &Table, what: &str) {
 /// jobs.parquet and bridge.parquet of two output directories: equal as tables (bitwise) and
 /// byte for byte.
 fn assert_same_outputs(a: &Path, b: &Path) {
-    for name in ["jobs.parquet", "bridge.parquet"] {
+    for name in ["jobs.parquet", "bridge.parquet", "vehicles.parquet"] {
         let (pa, pb) = (a.join(name), b.join(name));
         let (ta, ma) = read_table(&pa).unwrap();
         let (tb, mb) = read_table(&pb).unwrap();
@@ -216,7 +216,7 @@ fn tables_are_identical_for_1_2_and_7_threads() {
     // Chunk size: same values, different row groups and chunk metadata.
     let other = tmp.path().join("chunk256");
     run_lib(&plan, &other, 2, 256);
-    for name in ["jobs.parquet", "bridge.parquet"] {
+    for name in ["jobs.parquet", "bridge.parquet", "vehicles.parquet"] {
         let (ta, ma) = read_table(&dirs[0].join(name)).unwrap();
         let (tb, mb) = read_table(&other.join(name)).unwrap();
         assert_tables_bitwise(&ta, &tb, name);
@@ -326,7 +326,7 @@ fn killed_run_resumes_to_identical_tables() {
                     .and_then(|r| r.strip_suffix(".parquet"))
                 {
                     // The jobs part is written last: its chunk's other parts are complete too.
-                    for other in ["bridge", "timings"] {
+                    for other in ["bridge", "vehicles", "timings"] {
                         let q = parts.join(format!("{other}-{c}.parquet"));
                         read_table(&q).unwrap_or_else(|e| panic!("{}: {e}", q.display()));
                     }
@@ -410,7 +410,8 @@ fn killed_run_resumes_to_identical_tables() {
             "bridge.parquet",
             "jobs.parquet",
             "manifest.json",
-            "timings.parquet"
+            "timings.parquet",
+            "vehicles.parquet"
         ]
     );
 }
@@ -488,7 +489,7 @@ fn merged_shards_equal_the_unsharded_run() {
 
     // A duplicated shard (a copy of shard 1 in another directory).
     fs::create_dir_all(d("s1copy")).unwrap();
-    for t in ["jobs", "bridge", "timings"] {
+    for t in ["jobs", "bridge", "vehicles", "timings"] {
         let f = format!("{t}.shard-1-of-3.parquet");
         fs::copy(d("s1").join(&f), d("s1copy").join(&f)).unwrap();
     }

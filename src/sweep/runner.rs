@@ -262,6 +262,27 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         .map_err(|e| Error::Invalid(format!("cannot start the thread pool: {e}")))?;
     progress.start(shard_jobs as u64, resumed as u64);
     let mut computed = 0;
+    // Part files are written by one writer thread, in chunk order, while the pool computes the
+    // next chunk (the fsyncs of the atomic writes then cost no compute time).
+    let (tx, rx) = std::sync::mpsc::sync_channel::<(usize, [Table; 4])>(2);
+    let writer = {
+        let parts = parts.clone();
+        let md = md.clone();
+        std::thread::spawn(move || -> Result<()> {
+            for (c, tabs) in rx {
+                // The jobs part is written last: its presence marks the chunk complete.
+                for k in [1, 2, 3, 0] {
+                    write_table(
+                        &parts.join(format!("{}-{c:06}.parquet", TABLES[k])),
+                        &tabs[k],
+                        &md,
+                    )?;
+                }
+            }
+            Ok(())
+        })
+    };
+    let mut send_failed = false;
     for c in &todo {
         let jobs = &plan.jobs[c * chunk..((c + 1) * chunk).min(n_jobs)];
         let results: Vec<JobResult> = pool.install(|| {
@@ -274,15 +295,23 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
                 .collect()
         });
         computed += jobs.len();
-        let tabs = chunk_tables(plan, jobs, &results);
-        // The jobs part is written last: its presence marks the chunk complete.
-        for k in [1, 2, 3, 0] {
-            write_table(
-                &parts.join(format!("{}-{c:06}.parquet", TABLES[k])),
-                &tabs[k],
-                &md,
-            )?;
+        if tx.send((*c, chunk_tables(plan, jobs, &results))).is_err() {
+            send_failed = true;
+            break;
         }
+    }
+    drop(tx);
+    match writer.join() {
+        Ok(r) => r?,
+        Err(_) => {
+            return Err(Error::output(
+                &parts,
+                "the part-file writer thread panicked",
+            ))
+        }
+    }
+    if send_failed {
+        return Err(Error::output(&parts, "the part-file writer stopped early"));
     }
     progress.finish();
 
