@@ -882,7 +882,7 @@ fn unstable_newmark_parameters_are_rejected() {
     let msg = error_for("", "newmark_gamma = 0.4");
     assert_names(
         &msg,
-        &[FILE, "solver.newmark_", "gamma = 0.4", "gamma >= 0.5"],
+        &[FILE, "solver.newmark_gamma", "= 0.4", "gamma >= 0.5"],
     );
     let msg = error_for("", "newmark_beta = 0.1");
     assert_names(
