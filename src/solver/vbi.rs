@@ -19,6 +19,8 @@
 //! W_c λ = M_cc q̈_c + C_cc q̇_c + C_cf u̇_f + K_cf u_f + K_cc q_c − F_c.
 
 #![allow(non_snake_case)]
+// `y = a * x + y` keeps the operand order of the nalgebra kernels these loops replace.
+#![allow(clippy::assign_op_pattern)]
 
 use super::newmark::Newmark;
 use super::prepared::PreparedBridge;
@@ -37,22 +39,21 @@ pub struct CarModel {
     nf: usize,
     nc: usize,
     m_ff: M,
-    c_ff: M,
-    c_fc: M,
-    c_cf: M,
-    k_cf: M,
     m_cc: M,
-    c_cc: M,
-    k_cc: M,
     f0_f: V,
     f0_c: V,
     a_inv: M,
     e_ainv: M,
-    h0: M,
-    h1: M,
     s0: M,
     s1: M,
     s2: M,
+    /// Diagonals of M_ff and M_cc when those blocks are diagonal (the multibody and sprung-mass
+    /// cars), used to skip the off-diagonal zeros in the step.
+    m_ff_diag: Option<Vec<f64>>,
+    m_cc_diag: Option<Vec<f64>>,
+    s2_diag: Option<Vec<f64>>,
+    /// The sparse constant blocks by columns (nonzeros only) for the step.
+    sp: CarSparse,
     /// Static equilibrium of the free DOFs on rigid ground.
     pub uf0: V,
     /// Static generalized contact forces on rigid ground (W_c λ₀), wheelset by wheelset (y, z, φ).
@@ -139,26 +140,37 @@ impl CarModel {
             )
         })?;
         let rc0 = &k_cf * &uf0 - &f0_c;
+        let diag = |a: &M| {
+            let off = (0..a.nrows()).any(|i| (0..a.ncols()).any(|j| i != j && a[(i, j)] != 0.0));
+            (!off).then(|| (0..a.nrows()).map(|i| a[(i, i)]).collect::<Vec<f64>>())
+        };
+        let (m_ff_diag, m_cc_diag, s2_diag) = (diag(&m_ff), diag(&m_cc), diag(&s2));
+        let sp = CarSparse {
+            c_ff: Csc::new(&c_ff),
+            c_fc: Csc::new(&c_fc),
+            c_cf: Csc::new(&c_cf),
+            k_cf: Csc::new(&k_cf),
+            c_cc: Csc::new(&c_cc),
+            k_cc: Csc::new(&k_cc),
+            h0: Csc::new(&h0),
+            h1: Csc::new(&h1),
+        };
         Ok(Self {
             nf: free.len(),
             nc: cons.len(),
             m_ff,
-            c_ff,
-            c_fc,
-            c_cf,
-            k_cf,
             m_cc,
-            c_cc,
-            k_cc,
             f0_f,
             f0_c,
             a_inv,
             e_ainv,
-            h0,
-            h1,
             s0,
             s1,
             s2,
+            m_ff_diag,
+            m_cc_diag,
+            s2_diag,
+            sp,
             uf0,
             rc0,
             wheel_x,
@@ -206,6 +218,182 @@ pub struct CarRecord {
     pub accel_lateral: Vec<f64>,
     /// Vertical displacement history of the first free DOF listed as car-body z, m.
     pub disp_vertical: Vec<f64>,
+}
+
+// Small dense kernels of the step. Each performs exactly the floating-point operations of the
+// nalgebra call it replaces, in the same order (nalgebra's `gemv` runs over the columns,
+// y_i ← (α A_ij) x_j + β y_i, the first column with the caller's β and the others with β = 1;
+// its `dot` uses eight partial sums), so the results are bit-identical; they only avoid the
+// generic-code overhead and let the compiler vectorize over rows. Terms known to be exact zeros
+// (off-diagonal entries of a diagonal block, rows of wheelsets off the deck, modes of other
+// units) are skipped: adding ±0 to a running sum that did not start at −0 changes no bit, and
+// otherwise at most the sign of an exact zero.
+
+/// A constant matrix by columns, nonzeros only (rows ascending within each column).
+#[derive(Debug, Clone)]
+struct Csc {
+    colptr: Vec<usize>,
+    rows: Vec<usize>,
+    vals: Vec<f64>,
+}
+
+impl Csc {
+    fn new(a: &M) -> Self {
+        let mut colptr = vec![0];
+        let (mut rows, mut vals) = (Vec::new(), Vec::new());
+        for j in 0..a.ncols() {
+            for i in 0..a.nrows() {
+                if a[(i, j)] != 0.0 {
+                    rows.push(i);
+                    vals.push(a[(i, j)]);
+                }
+            }
+            colptr.push(rows.len());
+        }
+        Self { colptr, rows, vals }
+    }
+
+    /// y ← A x + y in `gemv(1.0, a, x, 1.0)` order, without the zero entries.
+    #[inline]
+    fn add(&self, y: &mut [f64], x: &[f64]) {
+        for (j, &xj) in x.iter().enumerate() {
+            for p in self.colptr[j]..self.colptr[j + 1] {
+                let i = self.rows[p];
+                y[i] = self.vals[p] * xj + y[i];
+            }
+        }
+    }
+
+    /// y ← −A x + y in `gemv(-1.0, a, x, 1.0)` order, without the zero entries.
+    #[inline]
+    fn sub(&self, y: &mut [f64], x: &[f64]) {
+        for (j, &xj) in x.iter().enumerate() {
+            for p in self.colptr[j]..self.colptr[j + 1] {
+                let i = self.rows[p];
+                y[i] = (-self.vals[p]) * xj + y[i];
+            }
+        }
+    }
+}
+
+/// The sparse blocks of a car model used in the step.
+#[derive(Debug, Clone)]
+struct CarSparse {
+    c_ff: Csc,
+    c_fc: Csc,
+    c_cf: Csc,
+    k_cf: Csc,
+    c_cc: Csc,
+    k_cc: Csc,
+    h0: Csc,
+    h1: Csc,
+}
+
+/// Column `a` of T = S₀B₀ + S₁B₁ + S₂B₂ for twelve constrained rows and a diagonal S₂, each
+/// entry summed in the order of the three `gemv` calls it replaces (S₀ terms, S₁, S₂) over the
+/// rows on the deck (the others have B = 0). `b[o]` is B_o on the active coordinates, 12 × `na`.
+#[inline]
+fn t_column12(
+    s0: &[f64],
+    s1: &[f64],
+    s2: &[f64],
+    rows_on: &[usize],
+    b: &[Vec<f64>; 3],
+    na: usize,
+    a: usize,
+) -> [f64; 12] {
+    let mut t = [0.0; 12];
+    for (o, sm) in [s0, s1].into_iter().enumerate() {
+        for &j in rows_on {
+            let bj = b[o][j * na + a];
+            let col = &sm[j * 12..(j + 1) * 12];
+            for r in 0..12 {
+                t[r] = col[r] * bj + t[r];
+            }
+        }
+    }
+    for &r in rows_on {
+        t[r] = s2[r] * b[2][r * na + a] + t[r];
+    }
+    t
+}
+
+/// y ← A x + y (`gemv(1.0, a, x, 1.0)`), A column-major with `y.len()` rows.
+#[inline]
+fn gemv_add(y: &mut [f64], a: &[f64], x: &[f64]) {
+    let m = y.len();
+    for (col, &xj) in a.chunks_exact(m).zip(x) {
+        for (yi, &aij) in y.iter_mut().zip(col) {
+            *yi = aij * xj + *yi;
+        }
+    }
+}
+
+/// y ← A x (`gemv(1.0, a, x, 0.0)`).
+#[inline]
+fn gemv_set(y: &mut [f64], a: &[f64], x: &[f64]) {
+    let m = y.len();
+    let mut cols = a.chunks_exact(m).zip(x);
+    if let Some((col, &x0)) = cols.next() {
+        for (yi, &ai0) in y.iter_mut().zip(col) {
+            *yi = ai0 * x0;
+        }
+    }
+    for (col, &xj) in cols {
+        for (yi, &aij) in y.iter_mut().zip(col) {
+            *yi = aij * xj + *yi;
+        }
+    }
+}
+
+/// y ← D x + y for a diagonal D (`gemv(1.0, D, x, 1.0)` without the off-diagonal zeros).
+#[inline]
+fn diag_add(y: &mut [f64], d: &[f64], x: &[f64]) {
+    for ((yi, &di), &xi) in y.iter_mut().zip(d).zip(x) {
+        *yi = di * xi + *yi;
+    }
+}
+
+/// `out[m]` = nalgebra's 12-term `dot` of `row` with column m of the 12 × `out.len()`
+/// row-major table `t`, for every column: res = 0 + (A₀ + A₄); res += A₁ + A₅; res += A₂ + A₆;
+/// res += A₃ + A₇; res += p₈; …; res += p₁₁, with p_k = row_k t_km and A_k = 0 + p_k. Terms
+/// with row_k = 0 are left out: then A_k = +0, and neither A_k nor res is ever −0, so adding
+/// them changes no bit.
+#[inline]
+fn dot12_cols(row: &[f64; 12], t: &[f64], out: &mut [f64]) {
+    let nm = out.len();
+    let col = |k: usize| &t[k * nm..(k + 1) * nm];
+    out.iter_mut().for_each(|x| *x = 0.0);
+    for i in 0..4 {
+        let (a, b) = (row[i], row[i + 4]);
+        let (ca, cb) = (col(i), col(i + 4));
+        match (a != 0.0, b != 0.0) {
+            (true, true) => {
+                for ((o, &x), &y) in out.iter_mut().zip(ca).zip(cb) {
+                    *o += (0.0 + a * x) + (0.0 + b * y);
+                }
+            }
+            (true, false) => {
+                for (o, &x) in out.iter_mut().zip(ca) {
+                    *o += 0.0 + a * x;
+                }
+            }
+            (false, true) => {
+                for (o, &y) in out.iter_mut().zip(cb) {
+                    *o += 0.0 + b * y;
+                }
+            }
+            (false, false) => {}
+        }
+    }
+    for k in 8..12 {
+        let a = row[k];
+        if a != 0.0 {
+            for (o, &x) in out.iter_mut().zip(col(k)) {
+                *o += a * x;
+            }
+        }
+    }
 }
 
 /// Dense LU with partial pivoting, in place (row-major `n x n`), solving `A x = b` in place.
@@ -335,8 +523,6 @@ struct CarWork {
     rhs_a: V,
     hc: V,
     yc: V,
-    tcol: V,
-    bc: [V; 3],
     qc: V,
     qcd: V,
     qcdd: V,
@@ -350,6 +536,21 @@ struct CarWork {
     wheel_on: Vec<bool>,
     was_on: Vec<bool>,
     qc_int: Vec<[f64; 3]>,
+    /// Constrained rows (3 per wheelset) on the deck this step.
+    rows_on: Vec<usize>,
+    /// Whether `b` holds non-zero rows (from the last step the car was on the deck).
+    b_dirty: bool,
+    /// Whether the car has been on the deck at any step so far.
+    ever_on: bool,
+    /// Never on the deck yet: at rest on the rigid approach, in the same state as every other
+    /// such car.
+    waiting: bool,
+    /// B₀, B₁, B₂ on the active coordinates (12 × n_active, row-major) and T = S₀B₀ + S₁B₁ +
+    /// S₂B₂.
+    bact: [Vec<f64>; 3],
+    tact: Vec<f64>,
+    tcol: Vec<f64>,
+    acc: Vec<f64>,
 }
 
 impl VbiRun<'_> {
@@ -436,6 +637,29 @@ impl VbiRun<'_> {
         for (i, &u) in mode_unit.iter().enumerate() {
             unit_modes[u].push(i);
         }
+        // Per element, the modes that do not vanish on it and their gathers as a 12 × n_e
+        // row-major table (the B rows of a wheelset on the element are dots with its columns;
+        // the other modes' entries stay zero).
+        let (elem_nz, elem_table): (Vec<Vec<usize>>, Vec<Vec<f64>>) = if modal {
+            (0..model.elements.len())
+                .map(|e| {
+                    let g = &b.elem_modes[e * n_modes..(e + 1) * n_modes];
+                    let list: Vec<usize> = (0..n_modes)
+                        .filter(|&m| g[m].iter().any(|x| *x != 0.0))
+                        .collect();
+                    let mut table = vec![0.0; 12 * list.len()];
+                    for (j, &m) in list.iter().enumerate() {
+                        for k in 0..12 {
+                            table[k * list.len() + j] = g[m][k];
+                        }
+                    }
+                    (list, table)
+                })
+                .unzip()
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        let mut dots_buf = vec![0.0; n_modes];
         let mut active_all: Vec<usize> = Vec::with_capacity(n);
         let mut is_active = vec![false; n];
         let mut ared = vec![0.0; n * n];
@@ -467,8 +691,6 @@ impl VbiRun<'_> {
                 rhs_a: V::zeros(nc),
                 hc: V::zeros(nc),
                 yc: V::zeros(nc),
-                tcol: V::zeros(nc),
-                bc: [V::zeros(nc), V::zeros(nc), V::zeros(nc)],
                 qc: V::zeros(nc),
                 qcd: V::zeros(nc),
                 qcdd: V::zeros(nc),
@@ -481,6 +703,14 @@ impl VbiRun<'_> {
                 wheel_on: vec![false; nw],
                 was_on: vec![false; nw],
                 qc_int: vec![[0.0; 3]; nc],
+                rows_on: Vec::with_capacity(nc),
+                b_dirty: false,
+                ever_on: false,
+                waiting: false,
+                bact: [vec![0.0; nc * n], vec![0.0; nc * n], vec![0.0; nc * n]],
+                tact: vec![0.0; nc * n],
+                tcol: vec![0.0; nc],
+                acc: vec![0.0; n],
             })
             .collect();
         let p0 = if nw > 0 {
@@ -526,20 +756,17 @@ impl VbiRun<'_> {
                     rhs[i] = fe_r1[i] + fe_r2[i];
                 }
             }
+            let mut leader_found = false;
             for (c, wk) in work.iter_mut().enumerate() {
-                wk.ua.copy_from(&wk.uf);
-                wk.ua *= nm.a0;
-                wk.ua.axpy(nm.a2, &wk.ufd, 1.0);
-                wk.ua.axpy(nm.a3, &wk.ufdd, 1.0);
-                wk.uv.copy_from(&wk.uf);
-                wk.uv *= nm.a1;
-                wk.uv.axpy(nm.a4, &wk.ufd, 1.0);
-                wk.uv.axpy(nm.a5, &wk.ufdd, 1.0);
                 wk.on = false;
-                for bm in wk.b.iter_mut() {
-                    bm.iter_mut().for_each(|x| *x = 0.0);
+                if wk.b_dirty {
+                    for bm in wk.b.iter_mut() {
+                        bm.iter_mut().for_each(|x| *x = 0.0);
+                    }
+                    wk.b_dirty = false;
                 }
                 wk.active.clear();
+                wk.rows_on.clear();
                 units_on.iter_mut().for_each(|x| *x = false);
                 for w in 0..nw {
                     let s = v * t - self.car_offsets[c] + car.wheel_x[w] - front;
@@ -547,6 +774,8 @@ impl VbiRun<'_> {
                     let Some(p) = model.locate(s) else { continue };
                     wk.wheel_on[w] = true;
                     wk.on = true;
+                    wk.b_dirty = true;
+                    wk.rows_on.extend(3 * w..3 * w + 3);
                     let rows = model.contact_rows_at(p, car.r0);
                     let e = p.element;
                     let el = &model.elements[e];
@@ -568,8 +797,17 @@ impl VbiRun<'_> {
                             let row = &rows[order][k];
                             let dst = &mut bm[(3 * w + k) * n..(3 * w + k + 1) * n];
                             if modal {
-                                for (mode, d) in dst.iter_mut().enumerate() {
-                                    *d = row.dot(&b.elem_modes[e * n_modes + mode]);
+                                // Modes that vanish on the element keep their zero entries.
+                                let (list, table) = (&elem_nz[e], &elem_table[e]);
+                                let row: [f64; 12] = std::array::from_fn(|j| row[j]);
+                                if list.len() == n {
+                                    dot12_cols(&row, table, dst);
+                                } else {
+                                    let out = &mut dots_buf[..list.len()];
+                                    dot12_cols(&row, table, out);
+                                    for (&mode, &x) in list.iter().zip(out.iter()) {
+                                        dst[mode] = x;
+                                    }
                                 }
                             } else {
                                 for (slot, i) in el.dofs.iter().enumerate() {
@@ -591,14 +829,35 @@ impl VbiRun<'_> {
                         infl_v[(c * nw + w) * n_obs + o] = dots;
                     }
                 }
+                // Ascending, so that sums over the active coordinates run in index order.
+                wk.active.sort_unstable();
+                // A car that has never reached the deck is at rest on the rigid approach in the
+                // same state as every other such car (they all start in the same state and
+                // see no input): the first one is integrated, the others copy its state.
+                wk.waiting = !wk.on && !wk.ever_on;
+                wk.ever_on |= wk.on;
+                if wk.waiting {
+                    if leader_found {
+                        continue;
+                    }
+                    leader_found = true;
+                }
+                wk.ua.copy_from(&wk.uf);
+                wk.ua *= nm.a0;
+                wk.ua.axpy(nm.a2, &wk.ufd, 1.0);
+                wk.ua.axpy(nm.a3, &wk.ufdd, 1.0);
+                wk.uv.copy_from(&wk.uf);
+                wk.uv *= nm.a1;
+                wk.uv.axpy(nm.a4, &wk.ufd, 1.0);
+                wk.uv.axpy(nm.a5, &wk.ufdd, 1.0);
                 wk.rhs_v.fill(0.0);
                 wk.rhs_a.fill(0.0);
                 if wk.on {
-                    for r in 0..nc {
+                    for &r in &wk.rows_on {
                         let r0 = &wk.b[0][r * n..(r + 1) * n];
                         let r1 = &wk.b[1][r * n..(r + 1) * n];
                         let (mut sv, mut sa) = (0.0, 0.0);
-                        for i in 0..n {
+                        for &i in &wk.active {
                             sv += r0[i] * zv[i];
                             sa += r0[i] * za[i] + 2.0 * v * r1[i] * zv[i];
                         }
@@ -608,43 +867,103 @@ impl VbiRun<'_> {
                 }
                 // g_f = F_f + M_ff û_a + C_ff û_v + C_fc (B ẑ_v)
                 wk.g.copy_from(&car.f0_f);
-                wk.g.gemv(1.0, &car.m_ff, &wk.ua, 1.0);
-                wk.g.gemv(1.0, &car.c_ff, &wk.uv, 1.0);
-                wk.g.gemv(1.0, &car.c_fc, &wk.rhs_v, 1.0);
+                match &car.m_ff_diag {
+                    Some(d) => diag_add(wk.g.as_mut_slice(), d, wk.ua.as_slice()),
+                    None => gemv_add(wk.g.as_mut_slice(), car.m_ff.as_slice(), wk.ua.as_slice()),
+                }
+                car.sp.c_ff.add(wk.g.as_mut_slice(), wk.uv.as_slice());
                 if !wk.on {
                     continue;
                 }
+                car.sp.c_fc.add(wk.g.as_mut_slice(), wk.rhs_v.as_slice());
                 // h_c = M_cc rhs_a + C_cc rhs_v + C_cf û_v + F_c ; y_c = E A⁻¹ g − h_c
                 wk.hc.copy_from(&car.f0_c);
-                wk.hc.gemv(1.0, &car.m_cc, &wk.rhs_a, 1.0);
-                wk.hc.gemv(1.0, &car.c_cc, &wk.rhs_v, 1.0);
-                wk.hc.gemv(1.0, &car.c_cf, &wk.uv, 1.0);
-                wk.yc.gemv(1.0, &car.e_ainv, &wk.g, 0.0);
+                match &car.m_cc_diag {
+                    Some(d) => diag_add(wk.hc.as_mut_slice(), d, wk.rhs_a.as_slice()),
+                    None => gemv_add(
+                        wk.hc.as_mut_slice(),
+                        car.m_cc.as_slice(),
+                        wk.rhs_a.as_slice(),
+                    ),
+                }
+                car.sp.c_cc.add(wk.hc.as_mut_slice(), wk.rhs_v.as_slice());
+                car.sp.c_cf.add(wk.hc.as_mut_slice(), wk.uv.as_slice());
+                gemv_set(wk.yc.as_mut_slice(), car.e_ainv.as_slice(), wk.g.as_slice());
                 wk.yc -= &wk.hc;
-                // A += Bᵀ (S₀B + S₁B′ + S₂B″), rhs −= Bᵀ y_c
-                for &col in &wk.active {
-                    for (o, bc) in wk.bc.iter_mut().enumerate() {
+                // A += Bᵀ (S₀B + S₁B′ + S₂B″), rhs −= Bᵀ y_c, on the active coordinates: T =
+                // S₀B₀ + S₁B₁ + S₂B₂ (12 × n_a, each entry summed in gemv order), then the
+                // rank-12 update row by row.
+                let na = wk.active.len();
+                // B on the active coordinates: B itself when they are all of them.
+                if na != n {
+                    for (o, ba) in wk.bact.iter_mut().enumerate() {
                         for r in 0..nc {
-                            bc[r] = wk.b[o][r * n + col];
+                            let src = &wk.b[o][r * n..(r + 1) * n];
+                            let dst = &mut ba[r * na..(r + 1) * na];
+                            for (d, &col) in dst.iter_mut().zip(&wk.active) {
+                                *d = src[col];
+                            }
                         }
-                    }
-                    wk.tcol.gemv(1.0, &car.s0, &wk.bc[0], 0.0);
-                    wk.tcol.gemv(1.0, &car.s1, &wk.bc[1], 1.0);
-                    wk.tcol.gemv(1.0, &car.s2, &wk.bc[2], 1.0);
-                    for &i in &wk.active {
-                        let mut acc = 0.0;
-                        for r in 0..nc {
-                            acc += wk.b[0][r * n + i] * wk.tcol[r];
-                        }
-                        amat[i * n + col] += acc;
                     }
                 }
-                for &i in &wk.active {
-                    let mut acc = 0.0;
-                    for r in 0..nc {
-                        acc += wk.b[0][r * n + i] * wk.yc[r];
+                let bsrc = if na == n { &wk.b } else { &wk.bact };
+                // T column by column (each entry summed in gemv order: S₀ terms, S₁, S₂).
+                let tact = &mut wk.tact[..nc * na];
+                let tcol = &mut wk.tcol[..nc];
+                match (&car.s2_diag, nc) {
+                    // The multibody car: four wheelsets, fixed-size columns.
+                    (Some(d), 12) => {
+                        let (s0, s1) = (car.s0.as_slice(), car.s1.as_slice());
+                        for a in 0..na {
+                            let t = t_column12(s0, s1, d, &wk.rows_on, bsrc, na, a);
+                            for (r, &tv) in t.iter().enumerate() {
+                                tact[r * na + a] = tv;
+                            }
+                        }
                     }
-                    rhs[i] -= acc;
+                    _ => {
+                        for a in 0..na {
+                            tcol.iter_mut().for_each(|x| *x = 0.0);
+                            for (o, sm) in [&car.s0, &car.s1, &car.s2].into_iter().enumerate() {
+                                let sm = sm.as_slice();
+                                for &j in &wk.rows_on {
+                                    let bj = bsrc[o][j * na + a];
+                                    let sc = &sm[j * nc..(j + 1) * nc];
+                                    for (tv, &sv) in tcol.iter_mut().zip(sc) {
+                                        *tv = sv * bj + *tv;
+                                    }
+                                }
+                            }
+                            for (r, &tv) in tcol.iter().enumerate() {
+                                tact[r * na + a] = tv;
+                            }
+                        }
+                    }
+                }
+                let acc = &mut wk.acc[..na];
+                for (ia, &i) in wk.active.iter().enumerate() {
+                    acc.iter_mut().for_each(|x| *x = 0.0);
+                    for &r in &wk.rows_on {
+                        let bri = bsrc[0][r * na + ia];
+                        for (av, &tv) in acc.iter_mut().zip(&tact[r * na..(r + 1) * na]) {
+                            *av += bri * tv;
+                        }
+                    }
+                    let arow = &mut amat[i * n..(i + 1) * n];
+                    if na == n {
+                        for (x, &av) in arow.iter_mut().zip(acc.iter()) {
+                            *x += av;
+                        }
+                    } else {
+                        for (&col, &av) in wk.active.iter().zip(acc.iter()) {
+                            arow[col] += av;
+                        }
+                    }
+                    let mut acc_r = 0.0;
+                    for &r in &wk.rows_on {
+                        acc_r += bsrc[0][r * na + ia] * wk.yc[r];
+                    }
+                    rhs[i] -= acc_r;
                 }
             }
             let solved = if modal {
@@ -697,18 +1016,19 @@ impl VbiRun<'_> {
             fmodal.iter_mut().for_each(|x| *x = 0.0);
             st_dyn.iter_mut().for_each(|x| *x = [0.0; 2]);
             st_ref.iter_mut().for_each(|x| *x = [0.0; 2]);
+            let mut rest_state: Option<(V, V, V, V)> = None;
             for (c, wk) in work.iter_mut().enumerate() {
                 wk.qc.fill(0.0);
                 wk.qcd.fill(0.0);
                 wk.qcdd.fill(0.0);
                 wk.bq1.fill(0.0);
                 if wk.on {
-                    for r in 0..nc {
+                    for &r in &wk.rows_on {
                         let r0 = &wk.b[0][r * n..(r + 1) * n];
                         let r1 = &wk.b[1][r * n..(r + 1) * n];
                         let r2 = &wk.b[2][r * n..(r + 1) * n];
                         let (mut x0, mut x1, mut xd, mut xdd) = (0.0, 0.0, 0.0, 0.0);
-                        for i in 0..n {
+                        for &i in &wk.active {
                             x0 += r0[i] * q[i];
                             x1 += r1[i] * q[i];
                             xd += r0[i] * qd[i] + v * r1[i] * q[i];
@@ -747,25 +1067,65 @@ impl VbiRun<'_> {
                     }
                     wk.was_on[w] = wk.wheel_on[w];
                 }
-                // u_f = A⁻¹ (g − H₀ q_c − H₁ B′z)
-                wk.tmp_f.copy_from(&wk.g);
-                wk.tmp_f.gemv(-1.0, &car.h0, &wk.qc, 1.0);
-                wk.tmp_f.gemv(-1.0, &car.h1, &wk.bq1, 1.0);
-                wk.ua.gemv(1.0, &car.a_inv, &wk.tmp_f, 0.0); // ua reused as the new u_f
-                for i in 0..nf {
-                    let u1 = wk.ua[i];
-                    let a1 = nm.a0 * (u1 - wk.uf[i]) - nm.a2 * wk.ufd[i] - nm.a3 * wk.ufdd[i];
-                    wk.ufd[i] += nm.dt * ((1.0 - nm.gamma) * wk.ufdd[i] + nm.gamma * a1);
-                    wk.ufdd[i] = a1;
-                    wk.uf[i] = u1;
+                match (&rest_state, wk.waiting) {
+                    (Some((uf, ufd, ufdd, rc)), true) => {
+                        // At rest on the approach like the first such car: same state.
+                        wk.uf.copy_from(uf);
+                        wk.ufd.copy_from(ufd);
+                        wk.ufdd.copy_from(ufdd);
+                        wk.rc.copy_from(rc);
+                    }
+                    _ => {
+                        // u_f = A⁻¹ (g − H₀ q_c − H₁ B′z)
+                        wk.tmp_f.copy_from(&wk.g);
+                        if wk.on {
+                            car.sp.h0.sub(wk.tmp_f.as_mut_slice(), wk.qc.as_slice());
+                            car.sp.h1.sub(wk.tmp_f.as_mut_slice(), wk.bq1.as_slice());
+                        }
+                        // ua reused as the new u_f
+                        gemv_set(
+                            wk.ua.as_mut_slice(),
+                            car.a_inv.as_slice(),
+                            wk.tmp_f.as_slice(),
+                        );
+                        for i in 0..nf {
+                            let u1 = wk.ua[i];
+                            let a1 =
+                                nm.a0 * (u1 - wk.uf[i]) - nm.a2 * wk.ufd[i] - nm.a3 * wk.ufdd[i];
+                            wk.ufd[i] += nm.dt * ((1.0 - nm.gamma) * wk.ufdd[i] + nm.gamma * a1);
+                            wk.ufdd[i] = a1;
+                            wk.uf[i] = u1;
+                        }
+                        // W_c λ = M_cc q̈_c + C_cc q̇_c + C_cf u̇_f + K_cf u_f + K_cc q_c − F_c
+                        wk.rc.copy_from(&car.f0_c);
+                        match &car.m_cc_diag {
+                            Some(d) => {
+                                for ((y, &di), &x) in
+                                    wk.rc.iter_mut().zip(d.iter()).zip(wk.qcdd.iter())
+                                {
+                                    *y = di * x + (-1.0 * *y);
+                                }
+                            }
+                            None => wk.rc.gemv(1.0, &car.m_cc, &wk.qcdd, -1.0),
+                        }
+                        if wk.on {
+                            car.sp.c_cc.add(wk.rc.as_mut_slice(), wk.qcd.as_slice());
+                        }
+                        car.sp.c_cf.add(wk.rc.as_mut_slice(), wk.ufd.as_slice());
+                        car.sp.k_cf.add(wk.rc.as_mut_slice(), wk.uf.as_slice());
+                        if wk.on {
+                            car.sp.k_cc.add(wk.rc.as_mut_slice(), wk.qc.as_slice());
+                        }
+                        if wk.waiting {
+                            rest_state = Some((
+                                wk.uf.clone(),
+                                wk.ufd.clone(),
+                                wk.ufdd.clone(),
+                                wk.rc.clone(),
+                            ));
+                        }
+                    }
                 }
-                // W_c λ = M_cc q̈_c + C_cc q̇_c + C_cf u̇_f + K_cf u_f + K_cc q_c − F_c
-                wk.rc.copy_from(&car.f0_c);
-                wk.rc.gemv(1.0, &car.m_cc, &wk.qcdd, -1.0);
-                wk.rc.gemv(1.0, &car.c_cc, &wk.qcd, 1.0);
-                wk.rc.gemv(1.0, &car.c_cf, &wk.ufd, 1.0);
-                wk.rc.gemv(1.0, &car.k_cf, &wk.uf, 1.0);
-                wk.rc.gemv(1.0, &car.k_cc, &wk.qc, 1.0);
                 if let Some(p) = probe.as_mut() {
                     p(&StepProbe {
                         step,
@@ -813,7 +1173,7 @@ impl VbiRun<'_> {
                     }
                     for k in 0..3 {
                         let row = &wk.b[0][(3 * w + k) * n..(3 * w + k + 1) * n];
-                        for i in 0..n {
+                        for &i in &wk.active {
                             fmodal[i] -= row[i] * r3[k];
                         }
                     }
