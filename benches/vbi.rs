@@ -4,9 +4,9 @@
 //! (condensation of the car model, integration, recovery of the contact forces, ride indices):
 //!
 //! * Sec. 4.1 (`sweeps/paper/sec41_simple.toml`): ten cars over the 32 m simple span at 314 km/h
-//!   (8 modes, 4 176 steps). Target ≤ 50 ms on one core.
+//!   (8 modes, 4 175 steps). Target ≤ 50 ms on one core.
 //! * Sec. 4.3 (`sweeps/paper/sec43_continuous.toml`): fifteen cars over the 3 × 56 m continuous
-//!   deck at 255 km/h (7 176 steps). Target ≤ 250 ms on one core.
+//!   deck at 255 km/h (20 modes, 8 594 steps). Target ≤ 250 ms on one core.
 //!
 //! Run with `cargo bench --bench vbi`.
 

@@ -54,6 +54,8 @@ pub struct CarModel {
     s2_diag: Option<Vec<f64>>,
     /// The sparse constant blocks by columns (nonzeros only) for the step.
     sp: CarSparse,
+    /// S₀ and S₁ by columns as fixed-size arrays, for twelve constrained DOFs.
+    s01_12: Option<Box<[[[f64; 12]; 12]; 2]>>,
     /// Static equilibrium of the free DOFs on rigid ground.
     pub uf0: V,
     /// Static generalized contact forces on rigid ground (W_c λ₀), wheelset by wheelset (y, z, φ).
@@ -155,6 +157,11 @@ impl CarModel {
             h0: Csc::new(&h0),
             h1: Csc::new(&h1),
         };
+        let s01_12 = (cons.len() == 12).then(|| {
+            Box::new(
+                [&s0, &s1].map(|sm| std::array::from_fn(|j| std::array::from_fn(|r| sm[(r, j)]))),
+            )
+        });
         Ok(Self {
             nf: free.len(),
             nc: cons.len(),
@@ -171,6 +178,7 @@ impl CarModel {
             m_cc_diag,
             s2_diag,
             sp,
+            s01_12,
             uf0,
             rc0,
             wheel_x,
@@ -291,11 +299,11 @@ struct CarSparse {
 
 /// Column `a` of T = S₀B₀ + S₁B₁ + S₂B₂ for twelve constrained rows and a diagonal S₂, each
 /// entry summed in the order of the three `gemv` calls it replaces (S₀ terms, S₁, S₂) over the
-/// rows on the deck (the others have B = 0). `b[o]` is B_o on the active coordinates, 12 × `na`.
+/// rows on the deck (the others have B = 0). `s01[o][j]` is column j of S_o; `b[o]` is B_o on
+/// the active coordinates, 12 × `na`.
 #[inline]
 fn t_column12(
-    s0: &[f64],
-    s1: &[f64],
+    s01: &[[[f64; 12]; 12]; 2],
     s2: &[f64],
     rows_on: &[usize],
     b: &[Vec<f64>; 3],
@@ -303,10 +311,10 @@ fn t_column12(
     a: usize,
 ) -> [f64; 12] {
     let mut t = [0.0; 12];
-    for (o, sm) in [s0, s1].into_iter().enumerate() {
+    for (sm, bo) in s01.iter().zip(b) {
         for &j in rows_on {
-            let bj = b[o][j * na + a];
-            let col = &sm[j * 12..(j + 1) * 12];
+            let bj = bo[j * na + a];
+            let col = &sm[j];
             for r in 0..12 {
                 t[r] = col[r] * bj + t[r];
             }
@@ -538,8 +546,6 @@ struct CarWork {
     qc_int: Vec<[f64; 3]>,
     /// Constrained rows (3 per wheelset) on the deck this step.
     rows_on: Vec<usize>,
-    /// Whether `b` holds non-zero rows (from the last step the car was on the deck).
-    b_dirty: bool,
     /// Whether the car has been on the deck at any step so far.
     ever_on: bool,
     /// Never on the deck yet: at rest on the rigid approach, in the same state as every other
@@ -704,7 +710,6 @@ impl VbiRun<'_> {
                 was_on: vec![false; nw],
                 qc_int: vec![[0.0; 3]; nc],
                 rows_on: Vec::with_capacity(nc),
-                b_dirty: false,
                 ever_on: false,
                 waiting: false,
                 bact: [vec![0.0; nc * n], vec![0.0; nc * n], vec![0.0; nc * n]],
@@ -759,26 +764,36 @@ impl VbiRun<'_> {
             let mut leader_found = false;
             for (c, wk) in work.iter_mut().enumerate() {
                 wk.on = false;
-                if wk.b_dirty {
-                    for bm in wk.b.iter_mut() {
-                        bm.iter_mut().for_each(|x| *x = 0.0);
-                    }
-                    wk.b_dirty = false;
-                }
                 wk.active.clear();
                 wk.rows_on.clear();
                 units_on.iter_mut().for_each(|x| *x = false);
                 for w in 0..nw {
                     let s = v * t - self.car_offsets[c] + car.wheel_x[w] - front;
                     wk.wheel_on[w] = false;
-                    let Some(p) = model.locate(s) else { continue };
+                    // Rows of a wheelset that was on the deck are cleared when it leaves, and
+                    // before they are refilled unless every entry is overwritten.
+                    let clear = |b: &mut [Vec<f64>; 3]| {
+                        for bm in b.iter_mut() {
+                            bm[3 * w * n..(3 * w + 3) * n]
+                                .iter_mut()
+                                .for_each(|x| *x = 0.0);
+                        }
+                    };
+                    let Some(p) = model.locate(s) else {
+                        if wk.was_on[w] {
+                            clear(&mut wk.b);
+                        }
+                        continue;
+                    };
                     wk.wheel_on[w] = true;
                     wk.on = true;
-                    wk.b_dirty = true;
                     wk.rows_on.extend(3 * w..3 * w + 3);
                     let rows = model.contact_rows_at(p, car.r0);
                     let e = p.element;
                     let el = &model.elements[e];
+                    if wk.was_on[w] && !(modal && elem_nz[e].len() == n) {
+                        clear(&mut wk.b);
+                    }
                     if modal {
                         let u = model.nodes[el.nodes[0]].unit;
                         if !units_on[u] {
@@ -853,13 +868,21 @@ impl VbiRun<'_> {
                 wk.rhs_v.fill(0.0);
                 wk.rhs_a.fill(0.0);
                 if wk.on {
+                    let full = wk.active.len() == n;
                     for &r in &wk.rows_on {
                         let r0 = &wk.b[0][r * n..(r + 1) * n];
                         let r1 = &wk.b[1][r * n..(r + 1) * n];
                         let (mut sv, mut sa) = (0.0, 0.0);
-                        for &i in &wk.active {
-                            sv += r0[i] * zv[i];
-                            sa += r0[i] * za[i] + 2.0 * v * r1[i] * zv[i];
+                        if full {
+                            for (((&b0, &b1), &a), &vv) in r0.iter().zip(r1).zip(&za).zip(&zv) {
+                                sv += b0 * vv;
+                                sa += b0 * a + 2.0 * v * b1 * vv;
+                            }
+                        } else {
+                            for &i in &wk.active {
+                                sv += r0[i] * zv[i];
+                                sa += r0[i] * za[i] + 2.0 * v * r1[i] * zv[i];
+                            }
                         }
                         wk.rhs_v[r] = sv;
                         wk.rhs_a[r] = sa;
@@ -910,12 +933,11 @@ impl VbiRun<'_> {
                 // T column by column (each entry summed in gemv order: S₀ terms, S₁, S₂).
                 let tact = &mut wk.tact[..nc * na];
                 let tcol = &mut wk.tcol[..nc];
-                match (&car.s2_diag, nc) {
+                match (&car.s2_diag, &car.s01_12) {
                     // The multibody car: four wheelsets, fixed-size columns.
-                    (Some(d), 12) => {
-                        let (s0, s1) = (car.s0.as_slice(), car.s1.as_slice());
+                    (Some(d), Some(s01)) => {
                         for a in 0..na {
-                            let t = t_column12(s0, s1, d, &wk.rows_on, bsrc, na, a);
+                            let t = t_column12(s01, d, &wk.rows_on, bsrc, na, a);
                             for (r, &tv) in t.iter().enumerate() {
                                 tact[r * na + a] = tv;
                             }
@@ -1028,11 +1050,22 @@ impl VbiRun<'_> {
                         let r1 = &wk.b[1][r * n..(r + 1) * n];
                         let r2 = &wk.b[2][r * n..(r + 1) * n];
                         let (mut x0, mut x1, mut xd, mut xdd) = (0.0, 0.0, 0.0, 0.0);
-                        for &i in &wk.active {
-                            x0 += r0[i] * q[i];
-                            x1 += r1[i] * q[i];
-                            xd += r0[i] * qd[i] + v * r1[i] * q[i];
-                            xdd += r0[i] * qdd[i] + 2.0 * v * r1[i] * qd[i] + v * v * r2[i] * q[i];
+                        if wk.active.len() == n {
+                            for i in 0..n {
+                                let (b0, b1, b2) = (r0[i], r1[i], r2[i]);
+                                x0 += b0 * q[i];
+                                x1 += b1 * q[i];
+                                xd += b0 * qd[i] + v * b1 * q[i];
+                                xdd += b0 * qdd[i] + 2.0 * v * b1 * qd[i] + v * v * b2 * q[i];
+                            }
+                        } else {
+                            for &i in &wk.active {
+                                x0 += r0[i] * q[i];
+                                x1 += r1[i] * q[i];
+                                xd += r0[i] * qd[i] + v * r1[i] * q[i];
+                                xdd +=
+                                    r0[i] * qdd[i] + 2.0 * v * r1[i] * qd[i] + v * v * r2[i] * q[i];
+                            }
                         }
                         wk.qc[r] = x0;
                         wk.bq1[r] = x1;
@@ -1173,8 +1206,14 @@ impl VbiRun<'_> {
                     }
                     for k in 0..3 {
                         let row = &wk.b[0][(3 * w + k) * n..(3 * w + k + 1) * n];
-                        for &i in &wk.active {
-                            fmodal[i] -= row[i] * r3[k];
+                        if wk.active.len() == n {
+                            for (f, &x) in fmodal.iter_mut().zip(row) {
+                                *f -= x * r3[k];
+                            }
+                        } else {
+                            for &i in &wk.active {
+                                fmodal[i] -= row[i] * r3[k];
+                            }
                         }
                     }
                     for o in 0..n_obs {
