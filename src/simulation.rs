@@ -5,7 +5,9 @@ use crate::error::Result;
 use crate::reduce::{sperling, RideDirection};
 use crate::scenario::{Scenario, VehicleModel};
 use crate::solver::vbi::{CarModel, CarRecord, VbiRun};
-use crate::solver::{MovingForceRun, Newmark, ObsHistory, ObsResult, PreparedBridge};
+use crate::solver::{
+    MovingForceRun, Newmark, ObsHistory, ObsResult, PreparedBridge, VehicleHistory,
+};
 use crate::units::{ms_to_kmh, G};
 use crate::vehicle::hslm::hslm;
 use crate::vehicle::modal::{vehicle_modes, VehicleModeKind};
@@ -225,6 +227,17 @@ pub fn simulate(
     bridge: &PreparedBridge,
     history: Option<&mut ObsHistory>,
 ) -> Result<JobOutcome> {
+    simulate_recorded(sc, bridge, history, None)
+}
+
+/// [`simulate`], also recording the cars' time histories (car-body accelerations and contact
+/// forces) when the vehicle model has cars (`vehicles` stays empty for moving forces).
+pub fn simulate_recorded(
+    sc: &Scenario,
+    bridge: &PreparedBridge,
+    history: Option<&mut ObsHistory>,
+    vehicles: Option<&mut VehicleHistory>,
+) -> Result<JobOutcome> {
     let newmark = Newmark::new(sc.solver.dt, sc.solver.gamma, sc.solver.beta)?;
     let train = &sc.train;
     let v = train.speed;
@@ -273,7 +286,7 @@ pub fn simulate(
                 free_vibration: sc.solver.free_vibration,
                 keep_histories: true,
             };
-            let out = run.run()?;
+            let out = run.run_recorded(history, vehicles)?;
             let cars = out
                 .cars
                 .iter()

@@ -1061,3 +1061,103 @@ fn scenario_vehicle_errors_name_file_key_value_expected() {
         );
     }
 }
+
+/// Time histories on request (issue: "time histories of car-body accelerations and contact
+/// forces on request"): recording changes no result bit, and the recorded histories reduce to
+/// the reported peaks (bridge displacements, car-body accelerations in all five DOFs, wheel
+/// loads and lateral forces), with one row per step and car (and wheelset).
+#[test]
+fn recorded_histories_reduce_to_the_reported_peaks() {
+    use vbisweep::simulation::simulate_recorded;
+    use vbisweep::solver::{ObsHistory, VehicleHistory};
+    let sc = scenario(
+        "sec41_simple.toml",
+        SEC41,
+        &[
+            "vehicle.model=\"multibody-3d\"",
+            "train.cars=3",
+            "train.speed_kmh=314.0",
+        ],
+    );
+    let pb = prepare(&sc).unwrap();
+    let plain = simulate(&sc, &pb, None).unwrap();
+    let mut h = ObsHistory::default();
+    let mut vh = VehicleHistory::default();
+    let rec = simulate_recorded(&sc, &pb, Some(&mut h), Some(&mut vh)).unwrap();
+    assert_eq!(
+        serde_json::to_string(&plain).unwrap(),
+        serde_json::to_string(&rec).unwrap(),
+        "recording must not change the results"
+    );
+    let steps = rec.steps;
+    assert_eq!(h.t.len(), steps * rec.points.len());
+    assert_eq!(vh.t.len(), steps * 3);
+    assert_eq!(vh.contact_t.len(), steps * 3 * 4);
+    for (o, p) in rec.points.iter().enumerate() {
+        let peak = |xs: &[f64]| {
+            xs.iter()
+                .zip(&h.point)
+                .filter(|(_, &q)| q == o)
+                .fold(0.0_f64, |m, (x, _)| m.max(x.abs()))
+        };
+        assert_eq!(peak(&h.vertical_disp), p.peak_vertical_disp_m);
+        assert_eq!(peak(&h.radial_disp), p.peak_radial_disp_m);
+        assert_eq!(peak(&h.static_vertical), p.static_vertical_disp_m);
+        assert_eq!(peak(&h.pseudo_static_radial), p.pseudo_static_radial_disp_m);
+    }
+    for (k, c) in rec.cars.iter().enumerate() {
+        let peak = |xs: &[f64]| {
+            xs.iter()
+                .zip(&vh.car)
+                .filter(|(_, &q)| q == k + 1)
+                .fold(0.0_f64, |m, (x, _)| m.max(x.abs()))
+        };
+        let want = [
+            c.peak_car_accel_lateral_m_s2,
+            c.peak_car_accel_vertical_m_s2,
+            c.peak_car_accel_yaw_rad_s2,
+            c.peak_car_accel_roll_rad_s2,
+            c.peak_car_accel_pitch_rad_s2,
+        ];
+        for d in 0..5 {
+            assert_eq!(peak(&vh.car_accel[d]), want[d], "car {} DOF {d}", k + 1);
+            assert!(want[d] > 0.0);
+        }
+        let mine = |f: &dyn Fn(usize) -> f64, init: f64, pick: fn(f64, f64) -> f64| {
+            (0..vh.contact_t.len())
+                .filter(|&i| vh.contact_car[i] == k + 1)
+                .fold(init, |m, i| pick(m, f(i)))
+        };
+        let max_load = mine(
+            &|i| vh.left_wheel_load[i].max(vh.right_wheel_load[i]),
+            0.0,
+            f64::max,
+        );
+        let min_load = mine(
+            &|i| vh.left_wheel_load[i].min(vh.right_wheel_load[i]),
+            f64::INFINITY,
+            f64::min,
+        );
+        let max_lat = mine(&|i| vh.lateral_force[i].abs(), 0.0, f64::max);
+        assert_eq!(max_load, c.max_wheel_load_n);
+        assert_eq!(min_load, c.min_wheel_load_n);
+        assert_eq!(max_lat, c.peak_lateral_wheelset_force_n);
+        assert!(max_lat > 0.0);
+    }
+}
+
+/// The independent constraint check (q_c integrated from q̈_c against B z) on the multi-unit
+/// deck of Sec. 4.2: at each joint the rail slope jumps (the units rotate independently at their
+/// supports), so the check restarts there; without the restart it read 0.14 m over ten units.
+#[test]
+fn constraint_check_holds_across_multi_unit_joints() {
+    let sc = scenario("sec42_multi_unit.toml", SEC42, &[]);
+    let pb = prepare(&sc).unwrap();
+    let out = job(&sc, &pb, 102.9);
+    println!(
+        "Sec. 4.2 constraint drift: {:.3e} m",
+        out.constraint_drift_m
+    );
+    assert!(out.constraint_drift_m.is_finite());
+    assert!(out.constraint_drift_m < 1e-6, "{}", out.constraint_drift_m);
+}

@@ -459,14 +459,6 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
         Some(v) => return Err(o.err("observe_m", v, "a non-empty list of arc positions in m")),
     };
     let history = o.bool_or("history", false)?;
-    if history && vehicle.model != VehicleModel::MovingForce {
-        return Err(o.err(
-            "history",
-            history,
-            "false unless vehicle.model = \"moving-force\" (histories of the coupled vehicle \
-             runs are not written yet)",
-        ));
-    }
     o.finish()?;
     Ok(Scenario {
         bridge,

@@ -127,3 +127,45 @@ impl ObsHistory {
         self.pseudo_static_radial.push(st[1]);
     }
 }
+
+/// Time histories of the cars of a coupled run: car-body accelerations (one row per step and
+/// car) and contact forces (one row per step, car and wheelset).
+#[derive(Debug, Clone, Default)]
+pub struct VehicleHistory {
+    /// Time, s (car rows).
+    pub t: Vec<f64>,
+    /// Car number (1-based, from the front) (car rows).
+    pub car: Vec<usize>,
+    /// Car-body accelerations (y, z, ψ, φ, θ): m/s², m/s², rad/s², rad/s², rad/s² (car rows).
+    pub car_accel: [Vec<f64>; 5],
+    /// Time, s (contact rows).
+    pub contact_t: Vec<f64>,
+    /// Car number (1-based) (contact rows).
+    pub contact_car: Vec<usize>,
+    /// Wheelset number within the car (1-based, from the front) (contact rows).
+    pub wheelset: Vec<usize>,
+    /// Left wheel load λ_NL (physics.md §3.6), N.
+    pub left_wheel_load: Vec<f64>,
+    /// Right wheel load λ_NR, N.
+    pub right_wheel_load: Vec<f64>,
+    /// Lateral wheelset force λ_T, N.
+    pub lateral_force: Vec<f64>,
+}
+
+impl VehicleHistory {
+    fn reserve(&mut self, steps: usize, cars: usize, wheelsets: usize) {
+        let n = (steps + 1) * cars;
+        self.t.reserve(n);
+        self.car.reserve(n);
+        for a in &mut self.car_accel {
+            a.reserve(n);
+        }
+        let m = n * wheelsets;
+        self.contact_t.reserve(m);
+        self.contact_car.reserve(m);
+        self.wheelset.reserve(m);
+        self.left_wheel_load.reserve(m);
+        self.right_wheel_load.reserve(m);
+        self.lateral_force.reserve(m);
+    }
+}

@@ -478,7 +478,8 @@ pub struct VbiOutcome {
     /// DOF integrated independently from q̈_c = B z̈ + 2v B′ ż + v² B″ z: a check of the
     /// moving-contact terms of Eq. (13), O(Δt²). (The position-level constraint itself holds
     /// exactly by elimination. The vertical row is C¹ along the deck for e = 0; with a track
-    /// eccentricity the twist term adds slope jumps at the nodes and the check reads them too.)
+    /// eccentricity the twist term adds slope jumps at the nodes and the check reads them too.
+    /// The integration restarts at each joint of a multi-unit deck, where the rail slope jumps.)
     pub constraint_drift: f64,
     /// Number of steps.
     pub steps: usize,
@@ -543,6 +544,9 @@ struct CarWork {
     on: bool,
     wheel_on: Vec<bool>,
     was_on: Vec<bool>,
+    /// Structural unit under each wheelset this step and the step before.
+    wheel_unit: Vec<usize>,
+    was_unit: Vec<usize>,
     qc_int: Vec<[f64; 3]>,
     /// Constrained rows (3 per wheelset) on the deck this step.
     rows_on: Vec<usize>,
@@ -580,9 +584,25 @@ impl VbiRun<'_> {
     /// Run, handing the state of every car (and of the bridge) after every step to `probe`
     /// (tests and diagnostics; [`VbiRun::run`] passes `None`, and a probe does not change the
     /// results).
-    pub fn run_probed(
+    pub fn run_probed(&self, probe: Option<&mut dyn FnMut(&StepProbe<'_>)>) -> Result<VbiOutcome> {
+        self.run_impl(probe, None, None)
+    }
+
+    /// Run, recording the time histories of the observation points and/or of the cars
+    /// (car-body accelerations and contact forces). Recording does not change the results.
+    pub fn run_recorded(
+        &self,
+        obs: Option<&mut super::ObsHistory>,
+        vehicles: Option<&mut super::VehicleHistory>,
+    ) -> Result<VbiOutcome> {
+        self.run_impl(None, obs, vehicles)
+    }
+
+    fn run_impl(
         &self,
         mut probe: Option<&mut dyn FnMut(&StepProbe<'_>)>,
+        mut obs_hist: Option<&mut super::ObsHistory>,
+        mut veh_hist: Option<&mut super::VehicleHistory>,
     ) -> Result<VbiOutcome> {
         let b = self.bridge;
         let model = &b.model;
@@ -610,6 +630,9 @@ impl VbiRun<'_> {
         let front = car.wheel_x.first().copied().unwrap_or(0.0);
         let t_exit = self.exit_time();
         let steps = ((t_exit + self.free_vibration) / nm.dt).ceil() as usize;
+        if let Some(h) = veh_hist.as_deref_mut() {
+            h.reserve(steps, self.car_offsets.len(), nw);
+        }
         let omega2: Vec<f64> = b.modes.iter().map(|m| m.omega * m.omega).collect();
         let cmod: Vec<f64> = b
             .modes
@@ -708,6 +731,8 @@ impl VbiRun<'_> {
                 on: false,
                 wheel_on: vec![false; nw],
                 was_on: vec![false; nw],
+                wheel_unit: vec![0; nw],
+                was_unit: vec![0; nw],
                 qc_int: vec![[0.0; 3]; nc],
                 rows_on: Vec::with_capacity(nc),
                 ever_on: false,
@@ -791,6 +816,7 @@ impl VbiRun<'_> {
                     let rows = model.contact_rows_at(p, car.r0);
                     let e = p.element;
                     let el = &model.elements[e];
+                    wk.wheel_unit[w] = model.nodes[el.nodes[0]].unit;
                     if wk.was_on[w] && !(modal && elem_nz[e].len() == n) {
                         clear(&mut wk.b);
                     }
@@ -1078,7 +1104,10 @@ impl VbiRun<'_> {
                     for k in 0..3 {
                         let r = 3 * w + k;
                         let st = &mut wk.qc_int[r];
-                        if wk.wheel_on[w] && !wk.was_on[w] {
+                        // Restart on entering the deck and at each joint of a multi-unit deck,
+                        // where the rail slope (and so q̇_c) jumps: the units rotate
+                        // independently at their supports.
+                        if wk.wheel_on[w] && (!wk.was_on[w] || wk.wheel_unit[w] != wk.was_unit[w]) {
                             *st = [wk.qc[r], wk.qcd[r], wk.qcdd[r]];
                         } else if wk.wheel_on[w] {
                             let [u0, v0, a0] = *st;
@@ -1099,6 +1128,7 @@ impl VbiRun<'_> {
                         }
                     }
                     wk.was_on[w] = wk.wheel_on[w];
+                    wk.was_unit[w] = wk.wheel_unit[w];
                 }
                 match (&rest_state, wk.waiting) {
                     (Some((uf, ufd, ufdd, rc)), true) => {
@@ -1191,9 +1221,24 @@ impl VbiRun<'_> {
                     rec.disp_vertical
                         .push(car.body_dofs[1].map_or(0.0, |i| wk.uf[i]));
                 }
+                if let Some(h) = veh_hist.as_deref_mut() {
+                    h.t.push(t);
+                    h.car.push(c + 1);
+                    for (d, slot) in car.body_dofs.iter().enumerate() {
+                        h.car_accel[d].push(slot.map_or(0.0, |i| wk.ufdd[i]));
+                    }
+                }
                 for w in 0..nw {
                     let r3 = [wk.rc[3 * w], wk.rc[3 * w + 1], wk.rc[3 * w + 2]];
                     let [pl, pr, qt] = wheel_forces(r3, car.b, car.r0);
+                    if let Some(h) = veh_hist.as_deref_mut() {
+                        h.contact_t.push(t);
+                        h.contact_car.push(c + 1);
+                        h.wheelset.push(w + 1);
+                        h.left_wheel_load.push(pl);
+                        h.right_wheel_load.push(pr);
+                        h.lateral_force.push(qt);
+                    }
                     rec.max_wheel_load = rec.max_wheel_load.max(pl.max(pr));
                     rec.min_wheel_load = rec.min_wheel_load.min(pl.min(pr));
                     rec.max_lateral_force = rec.max_lateral_force.max(qt.abs());
@@ -1254,6 +1299,9 @@ impl VbiRun<'_> {
                         format!("coupled step {step} at t = {t:.4} s"),
                         "non-finite response",
                     ));
+                }
+                if let Some(h) = obs_hist.as_deref_mut() {
+                    h.push(t, o, disp, acc, st_ref[o]);
                 }
                 let pk = &mut peaks[o];
                 pk.0[0] = pk.0[0].max(disp[0].abs());

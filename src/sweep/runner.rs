@@ -7,7 +7,7 @@ use super::plan::{Job, Plan};
 use crate::error::{Error, Result};
 use crate::output::{read_table, write_json_atomic, write_table, ColumnData, Table, TableWriter};
 use crate::simulation::{self, JobOutcome};
-use crate::solver::{ObsHistory, PreparedBridge};
+use crate::solver::{ObsHistory, PreparedBridge, VehicleHistory};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -96,19 +96,91 @@ pub fn history_table(h: &ObsHistory, pb: &PreparedBridge) -> Table {
     t
 }
 
+/// The car-body acceleration histories of a job's cars as a table (one row per step and car).
+pub fn car_history_table(h: &VehicleHistory) -> Table {
+    let mut t = Table::new();
+    t.push("t_s", ColumnData::F64(h.t.clone()));
+    t.push(
+        "car",
+        ColumnData::I64(h.car.iter().map(|&c| c as i64).collect()),
+    );
+    let names = [
+        "car_accel_lateral_m_s2",
+        "car_accel_vertical_m_s2",
+        "car_accel_yaw_rad_s2",
+        "car_accel_roll_rad_s2",
+        "car_accel_pitch_rad_s2",
+    ];
+    for (name, a) in names.iter().zip(&h.car_accel) {
+        t.push(*name, ColumnData::F64(a.clone()));
+    }
+    t
+}
+
+/// The contact-force histories of a job's cars (one row per step, car and wheelset).
+pub fn contact_history_table(h: &VehicleHistory) -> Table {
+    let mut t = Table::new();
+    t.push("t_s", ColumnData::F64(h.contact_t.clone()));
+    let ints = |v: &[usize]| ColumnData::I64(v.iter().map(|&c| c as i64).collect());
+    t.push("car", ints(&h.contact_car));
+    t.push("wheelset", ints(&h.wheelset));
+    t.push(
+        "left_wheel_load_n",
+        ColumnData::F64(h.left_wheel_load.clone()),
+    );
+    t.push(
+        "right_wheel_load_n",
+        ColumnData::F64(h.right_wheel_load.clone()),
+    );
+    t.push("lateral_force_n", ColumnData::F64(h.lateral_force.clone()));
+    t
+}
+
+/// Write a job's histories: `STEM.parquet` (observation points) and, for jobs with cars,
+/// `STEM-cars.parquet` and `STEM-contact.parquet`, each atomically.
+pub fn write_histories(
+    stem: &Path,
+    obs: &ObsHistory,
+    vehicles: &VehicleHistory,
+    pb: &PreparedBridge,
+    metadata: &[(String, String)],
+) -> Result<Vec<PathBuf>> {
+    let with = |suffix: &str| {
+        let mut name = stem.file_name().unwrap_or_default().to_os_string();
+        name.push(suffix);
+        stem.with_file_name(name)
+    };
+    let mut written = Vec::new();
+    let p = with(".parquet");
+    write_table(&p, &history_table(obs, pb), metadata)?;
+    written.push(p);
+    if !vehicles.t.is_empty() {
+        let p = with("-cars.parquet");
+        write_table(&p, &car_history_table(vehicles), metadata)?;
+        written.push(p);
+        let p = with("-contact.parquet");
+        write_table(&p, &contact_history_table(vehicles), metadata)?;
+        written.push(p);
+    }
+    Ok(written)
+}
+
 fn run_job(plan: &Plan, job: &Job, out: &Path) -> JobResult {
     let t0 = Instant::now();
     let outcome = plan
         .scenario(job)
         .and_then(|(sc, pb)| {
-            if sc.history && sc.vehicle.model == crate::scenario::VehicleModel::MovingForce {
+            if sc.history {
                 let mut h = ObsHistory::default();
-                let o = simulation::simulate(&sc, &pb, Some(&mut h))?;
+                let mut vh = VehicleHistory::default();
+                let o = simulation::simulate_recorded(&sc, &pb, Some(&mut h), Some(&mut vh))?;
                 let dir = out.join("histories");
                 std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-                write_table(
-                    &dir.join(format!("job-{:06}.parquet", job.index)),
-                    &history_table(&h, &pb),
+                write_histories(
+                    &dir.join(format!("job-{:06}", job.index)),
+                    &h,
+                    &vh,
+                    &pb,
                     &[("vbisweep.job_id".to_string(), job.id.clone())],
                 )?;
                 Ok(o)
