@@ -19,6 +19,7 @@
 //! | [`sweep`] | sweep files, planner, rayon runner, resume, shards, merge |
 //! | [`reduce`] | running-safety and comfort indices (Sperling) |
 //! | [`output`] | tidy tables to and from Parquet, atomic files |
+//! | [`plot`] | SVG/PNG line plots from a sweep output folder |
 //! | [`cli`] | the `vbisweep` command line |
 //!
 //! ## Units
@@ -40,7 +41,9 @@ pub mod cli;
 pub mod error;
 pub mod math;
 pub mod output;
+pub mod plot;
 pub mod reduce;
+pub mod report;
 pub mod scenario;
 pub mod simulation;
 pub mod solver;

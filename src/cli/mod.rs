@@ -5,10 +5,9 @@ use crate::analytical;
 use crate::bridge::modal::{modes, ModeSelection};
 use crate::bridge::BridgeModel;
 use crate::error::Result;
-use crate::output::write_table;
 use crate::scenario::{self, Doc};
 use crate::simulation;
-use crate::solver::ObsHistory;
+use crate::solver::{ObsHistory, VehicleHistory};
 use crate::sweep::{Plan, Progress, RunOptions, SweepSpec};
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -136,9 +135,40 @@ pub enum Command {
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
-        /// Write the time histories of the observation points to this Parquet file.
+        /// Write the time histories of the observation points to this Parquet file (and, for
+        /// vehicles with cars, the car-body accelerations and contact forces to
+        /// PATH-cars.parquet and PATH-contact.parquet beside it).
         #[arg(long, value_name = "PATH.parquet")]
         history: Option<PathBuf>,
+    },
+    /// Plot columns of a sweep output folder to an SVG or PNG file.
+    Plot(crate::plot::cli::PlotArgs),
+    /// Reproduce the paper: run the sweeps of sweeps/paper, draw the figures, check the
+    /// engine's numbers against the seed's and write the reproduction report.
+    Report {
+        /// Repository root (the folder holding sweeps/paper).
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
+        /// Folder for the sweep outputs; a rerun resumes from it (default out/report, or
+        /// out/report-quick with --quick).
+        #[arg(long)]
+        work: Option<PathBuf>,
+        /// Reduced sweeps: speed windows around the critical speeds (a few minutes); checks
+        /// that need whole spectra are reported as not run.
+        #[arg(long)]
+        quick: bool,
+        /// Exit with status 4 when a check fails (CI).
+        #[arg(long)]
+        check: bool,
+        /// Report file (default REPRODUCTION.md under the root; none with --quick).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Figures folder (default docs/figures under the root; none with --quick).
+        #[arg(long)]
+        figures: Option<PathBuf>,
+        /// Worker threads (0 = all cores).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
     },
 }
 
@@ -166,6 +196,16 @@ pub fn run(cli: Cli) -> Result<i32> {
             quiet,
         } => cmd_run(&sweep, out, threads, resume, shard, chunk, quiet),
         Command::Plan { sweep, samples } => cmd_plan(&sweep, samples),
+        Command::Plot(args) => crate::plot::cli::run(&args),
+        Command::Report {
+            root,
+            work,
+            quick,
+            check,
+            report,
+            figures,
+            threads,
+        } => cmd_report(root, work, quick, check, report, figures, threads),
         Command::Merge { dirs, out } => {
             let out = out.unwrap_or_else(|| dirs[0].clone());
             let written = crate::sweep::merge(&dirs, &out)?;
@@ -201,13 +241,16 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
     };
     let ms = modes(&model, sel)?;
     // Vehicle modes when the scenario names a sprung-mass or multibody vehicle.
-    let vehicle = match scenario::train_spec(&doc)? {
-        Some(t) => scenario::vehicle_spec(&doc, &t)?.params.filter(|_| {
-            doc.get("vehicle.model")
-                .and_then(|v| v.as_str())
-                .is_some_and(|m| m == "multibody-3d")
-        }),
-        None => None,
+    let multibody = doc
+        .get("vehicle.model")
+        .and_then(|v| v.as_str())
+        .is_some_and(|m| m == "multibody-3d");
+    let vehicle = match multibody {
+        true => match scenario::train_spec(&doc)? {
+            Some(t) => scenario::vehicle_spec(&doc, &t)?.params,
+            None => None,
+        },
+        false => None,
     };
     let vmodes = match &vehicle {
         Some(p) => crate::vehicle::modal::vehicle_modes(p)?,
@@ -332,15 +375,23 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
     let doc = sa.load()?;
     let sc = scenario::resolve(&doc)?;
     let prepared = simulation::prepare(&sc)?;
-    let mut hist = history.map(|_| ObsHistory::default());
-    let out = simulation::simulate(&sc, &prepared, hist.as_mut())?;
-    if let (Some(path), Some(h)) = (history, hist) {
+    let mut hist = history.map(|_| (ObsHistory::default(), VehicleHistory::default()));
+    let out = match hist.as_mut() {
+        Some((h, vh)) => simulation::simulate_recorded(&sc, &prepared, Some(h), Some(vh))?,
+        None => simulation::simulate(&sc, &prepared, None)?,
+    };
+    if let (Some(path), Some((h, vh))) = (history, hist) {
         let spec = serde_json::to_string(&sc).unwrap_or_default();
-        write_table(
-            path,
-            &crate::sweep::runner::history_table(&h, &prepared),
+        let stem = path.with_extension("");
+        for p in crate::sweep::runner::write_histories(
+            &stem,
+            &h,
+            &vh,
+            &prepared,
             &[("vbisweep.scenario".to_string(), spec)],
-        )?;
+        )? {
+            eprintln!("wrote {}", p.display());
+        }
     }
     if json {
         let v = serde_json::json!({ "file": doc.file(), "scenario": sc, "result": out });
@@ -560,4 +611,44 @@ fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
         );
     }
     Ok(0)
+}
+
+fn cmd_report(
+    root: PathBuf,
+    work: Option<PathBuf>,
+    quick: bool,
+    check: bool,
+    report: Option<PathBuf>,
+    figures: Option<PathBuf>,
+    threads: usize,
+) -> Result<i32> {
+    let work = work.unwrap_or_else(|| {
+        PathBuf::from(if quick {
+            "out/report-quick"
+        } else {
+            "out/report"
+        })
+    });
+    let opts = crate::report::ReportOptions {
+        report: report.or_else(|| (!quick).then(|| root.join("REPRODUCTION.md"))),
+        figures: figures.or_else(|| (!quick).then(|| root.join("docs").join("figures"))),
+        root,
+        work,
+        quick,
+        threads,
+        verbose: true,
+    };
+    let r = crate::report::run(&opts)?;
+    print!("{}", r.text_table());
+    let failed = r.failures();
+    println!(
+        "{} checks, {} failed; {:.1} s{}",
+        r.checks.len(),
+        failed.len(),
+        r.wall_s,
+        opts.report
+            .as_ref()
+            .map_or(String::new(), |p| format!("; report in {}", p.display()))
+    );
+    Ok(if check && !failed.is_empty() { 4 } else { 0 })
 }

@@ -1,0 +1,504 @@
+//! Drawing [`PlotData`] with plotters (SVG or PNG) and writing the file atomically.
+//!
+//! Text uses an embedded DejaVu Sans font registered as `sans-serif`, so plots render the
+//! same on machines without system fonts.
+
+use std::fs::{self, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::FontStyle;
+
+use super::data::PlotData;
+use super::PlotSpec;
+use crate::error::{Error, Result};
+use crate::output::TEMP_SUFFIX;
+
+/// Image format, chosen by the output file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputFormat {
+    /// Scalable vector graphics (`.svg`).
+    Svg,
+    /// Portable network graphics (`.png`).
+    Png,
+}
+
+impl OutputFormat {
+    /// The format for `path` by its extension (case-insensitive); other extensions are an
+    /// error.
+    pub fn from_path(path: &Path) -> Result<OutputFormat> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("svg") => Ok(OutputFormat::Svg),
+            Some("png") => Ok(OutputFormat::Png),
+            _ => Err(Error::input(
+                "-o",
+                "output",
+                path.display(),
+                "a file name ending in .svg or .png",
+            )),
+        }
+    }
+}
+
+/// Ten distinguishable line colours (the "tab10" palette), cycled over the series.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// Series with at most this many points get markers as well as a line.
+pub const MARKER_MAX_POINTS: usize = 60;
+
+/// Font family name the embedded font is registered under.
+const FONT: &str = "sans-serif";
+
+/// Registers the embedded font once; false if the font data was rejected.
+fn ensure_font() -> Result<()> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::Invalid(
+            "the embedded DejaVu Sans font could not be loaded".to_string(),
+        ))
+    }
+}
+
+/// Unit suffixes of column names, longest first, and how they are printed.
+const UNITS: [(&str, &str); 12] = [
+    ("_rad_s2", "rad/s²"),
+    ("_m_s2", "m/s²"),
+    ("_rad_s", "rad/s"),
+    ("_m_s", "m/s"),
+    ("_kmh", "km/h"),
+    ("_hz", "Hz"),
+    ("_rad", "rad"),
+    ("_kg", "kg"),
+    ("_pa", "Pa"),
+    ("_m", "m"),
+    ("_n", "N"),
+    ("_s", "s"),
+];
+
+/// Prefixes of dimensionless columns and their printed form.
+const DIMENSIONLESS_PREFIXES: [(&str, &str); 3] = [
+    ("s_b_", "S^B "),
+    ("s_v_", "S^V "),
+    ("impact_factor_", "impact factor "),
+];
+
+/// Other dimensionless columns.
+const DIMENSIONLESS: [&str; 4] = [
+    "derailment_coefficient",
+    "wheel_unloading_rate",
+    "sperling_vertical",
+    "sperling_lateral",
+];
+
+/// Axis label for a column: underscores become spaces and the unit suffix becomes a bracketed
+/// unit (`speed_kmh` → `speed [km/h]`, `peak_vertical_disp_m` → `peak vertical disp [m]`,
+/// `s_b_vertical` → `S^B vertical [-]`). A dotted prefix (`bridge.radius_m`) is kept.
+pub fn axis_label(column: &str) -> String {
+    let (prefix, base) = match column.rfind('.') {
+        Some(i) => column.split_at(i + 1),
+        None => ("", column),
+    };
+    let words = |s: &str| s.replace('_', " ");
+    for (p, r) in DIMENSIONLESS_PREFIXES {
+        if let Some(rest) = base.strip_prefix(p).filter(|r| !r.is_empty()) {
+            return format!("{prefix}{r}{} [-]", words(rest));
+        }
+    }
+    if DIMENSIONLESS.contains(&base) {
+        return format!("{prefix}{} [-]", words(base));
+    }
+    for (suffix, unit) in UNITS {
+        if let Some(stem) = base.strip_suffix(suffix).filter(|s| !s.is_empty()) {
+            return format!("{prefix}{} [{unit}]", words(stem));
+        }
+    }
+    format!("{prefix}{}", words(base))
+}
+
+/// Default y label: the label of the one column, or the columns' names with their common
+/// unit (`vertical disp, static vertical disp [m]`).
+fn y_label(ys: &[String]) -> String {
+    let labels: Vec<String> = ys.iter().map(|y| axis_label(y)).collect();
+    let split = |l: &str| -> (String, Option<String>) {
+        match l.rfind(" [") {
+            Some(i) if l.ends_with(']') => (l[..i].to_string(), Some(l[i..].to_string())),
+            _ => (l.to_string(), None),
+        }
+    };
+    let parts: Vec<(String, Option<String>)> = labels.iter().map(|l| split(l)).collect();
+    match parts.first() {
+        Some((_, Some(u)))
+            if parts.len() > 1 && parts.iter().all(|(_, v)| v.as_ref() == Some(u)) =>
+        {
+            let stems: Vec<&str> = parts.iter().map(|(s, _)| s.as_str()).collect();
+            format!("{}{u}", stems.join(", "))
+        }
+        _ => labels.join(", "),
+    }
+}
+
+/// Removes trailing zeros after a decimal point (`1.500` → `1.5`, `2.000` → `2`).
+fn trim_zeros(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Tick-label formatter for an axis spanning `lo..hi`: enough decimals for ticks about a
+/// tenth of the span apart, scientific notation for very large or small magnitudes.
+fn tick_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
+    let scale = lo.abs().max(hi.abs());
+    let step = span / 10.0;
+    move |&v: &f64| {
+        if !v.is_finite() {
+            return format!("{v}");
+        }
+        if v.abs() <= span * 1e-9 {
+            return "0".to_string();
+        }
+        if !(1e-3..1e6).contains(&scale) {
+            let digits = ((scale / step).log10().ceil() as i64 + 1).clamp(1, 8) as usize;
+            let s = format!("{v:.digits$e}");
+            return match s.split_once('e') {
+                Some((m, e)) => format!("{}e{e}", trim_zeros(m)),
+                None => s,
+            };
+        }
+        let decimals = ((-step.log10()).ceil() as i64 + 1).clamp(0, 12) as usize;
+        trim_zeros(&format!("{v:.decimals$}"))
+    }
+}
+
+/// `lo..hi` widened by `frac` of the span on each side (a flat range gets a fixed width).
+fn padded(lo: f64, hi: f64, frac: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span > 0.0 && span.is_finite() {
+        (lo - frac * span, hi + frac * span)
+    } else {
+        let d = if lo.abs() > 0.0 { lo.abs() * 0.1 } else { 1.0 };
+        (lo - d, hi + d)
+    }
+}
+
+/// The corner of the plot area with the fewest points (and no vline labels) for the legend;
+/// ties prefer upper right, upper left, lower right, lower left.
+fn legend_corner(
+    data: &PlotData,
+    spec: &PlotSpec,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> SeriesLabelPosition {
+    // Corner boxes in plot-area fractions: (right?, upper?).
+    let corners = [
+        (true, true, SeriesLabelPosition::UpperRight),
+        (false, true, SeriesLabelPosition::UpperLeft),
+        (true, false, SeriesLabelPosition::LowerRight),
+        (false, false, SeriesLabelPosition::LowerLeft),
+    ];
+    let inside = |right: bool, upper: bool, u: f64, v: f64| {
+        (if right { u > 0.55 } else { u < 0.45 }) && (if upper { v > 0.65 } else { v < 0.35 })
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (right, upper, pos) in corners {
+        let mut n = 0usize;
+        for s in &data.series {
+            // Sample long lines so that large histories stay cheap.
+            let step = (s.points.len() / 2000).max(1);
+            n += s
+                .points
+                .iter()
+                .step_by(step)
+                .filter(|&&(x, y)| inside(right, upper, (x - x0) / (x1 - x0), (y - y0) / (y1 - y0)))
+                .count()
+                * step;
+        }
+        for v in spec.vlines.iter().filter(|v| v.label.is_some()) {
+            if inside(right, upper, (v.x - x0) / (x1 - x0), 1.0) {
+                n += 1_000_000;
+            }
+        }
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
+}
+
+/// Draws the plot on `root`.
+fn render<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    data: &PlotData,
+    spec: &PlotSpec,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let pts = data.series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, y) in pts {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    for v in &spec.vlines {
+        x0 = x0.min(v.x);
+        x1 = x1.max(v.x);
+    }
+    let (x0, x1) = padded(x0, x1, 0.02);
+    let (y0, y1) = padded(y0, y1, 0.05);
+
+    root.fill(&WHITE)?;
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .margin(18)
+        .x_label_area_size(52)
+        .y_label_area_size(84);
+    if let Some(t) = &spec.title {
+        builder.caption(t, (FONT, 24));
+    }
+    let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
+    let xf = tick_formatter(x0, x1);
+    let yf = tick_formatter(y0, y1);
+    let x_desc = spec.x_label.clone().unwrap_or_else(|| axis_label(&spec.x));
+    let y_desc = spec.y_label.clone().unwrap_or_else(|| y_label(&spec.ys));
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 17))
+        .bold_line_style(RGBColor(215, 215, 215).stroke_width(1))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(1))
+        .axis_style(RGBColor(90, 90, 90).stroke_width(1))
+        .draw()?;
+
+    for (i, s) in data.series.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                color.stroke_width(2),
+            ))?
+            .label(s.name.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        if s.points.len() <= MARKER_MAX_POINTS {
+            chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        }
+    }
+
+    let marker = RGBColor(70, 70, 70);
+    for v in &spec.vlines {
+        chart.draw_series(DashedLineSeries::new(
+            vec![(v.x, y0), (v.x, y1)],
+            6,
+            4,
+            marker.stroke_width(1),
+        ))?;
+        if let Some(label) = &v.label {
+            // Right of the line, or left of it near the right edge.
+            let near_right = (v.x - x0) / (x1 - x0) > 0.8;
+            let (h, dx) = if near_right {
+                (HPos::Right, -4)
+            } else {
+                (HPos::Left, 4)
+            };
+            let style = (FONT, 14)
+                .into_font()
+                .color(&marker)
+                .pos(Pos::new(h, VPos::Top));
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((v.x, y1)) + Text::new(label.clone(), (dx, 4), style),
+            ))?;
+        }
+    }
+
+    chart
+        .configure_series_labels()
+        .position(legend_corner(data, spec, (x0, x1), (y0, y1)))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(160, 160, 160))
+        .label_font((FONT, 15))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// Draws `data` as described by `spec` and writes `spec.output` (format `format`)
+/// atomically.
+pub fn draw(data: &PlotData, spec: &PlotSpec, format: OutputFormat) -> Result<()> {
+    ensure_font()?;
+    let out = &spec.output;
+    let (w, h) = (spec.width, spec.height);
+    let failed = |e: String| Error::output(out, format!("cannot draw the plot: {e}"));
+    let bytes = match format {
+        OutputFormat::Svg => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, (w, h)).into_drawing_area();
+                render(&root, data, spec).map_err(|e| failed(e.to_string()))?;
+            }
+            text.into_bytes()
+        }
+        OutputFormat::Png => {
+            let len = (w as usize) * (h as usize) * 3;
+            let mut buf = vec![0u8; len];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                render(&root, data, spec).map_err(|e| failed(e.to_string()))?;
+            }
+            let mut png = Vec::new();
+            image::ImageEncoder::write_image(
+                image::codecs::png::PngEncoder::new(&mut png),
+                &buf,
+                w,
+                h,
+                image::ColorType::Rgb8,
+            )
+            .map_err(|e| Error::output(out, format!("cannot encode PNG: {e}")))?;
+            png
+        }
+    };
+    write_atomic(out, &bytes)
+}
+
+/// Counter making temporary names unique within this process.
+static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory (created if
+/// missing), fsync, rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| Error::output(path, "path has no file name"))?
+        .to_string_lossy()
+        .into_owned();
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let tmp = loop {
+        let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
+        let tmp = dir.join(format!(".{name}.{}.{n}{TEMP_SUFFIX}", std::process::id()));
+        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(mut f) => {
+                let written = f
+                    .write_all(bytes)
+                    .and_then(|()| f.sync_all())
+                    .map_err(|e| Error::io(&tmp, e));
+                drop(f);
+                if let Err(e) = written {
+                    let _ = fs::remove_file(&tmp);
+                    return Err(e);
+                }
+                break tmp;
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(Error::io(&tmp, e)),
+        }
+    };
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        Error::output(
+            path,
+            format!("cannot rename {} into place: {e}", tmp.display()),
+        )
+    })
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_from_suffixes() {
+        assert_eq!(axis_label("speed_kmh"), "speed [km/h]");
+        assert_eq!(axis_label("peak_vertical_disp_m"), "peak vertical disp [m]");
+        assert_eq!(axis_label("train.speed_kmh"), "train.speed [km/h]");
+        assert_eq!(
+            axis_label("car_accel_vertical_m_s2"),
+            "car accel vertical [m/s²]"
+        );
+        assert_eq!(axis_label("car_accel_yaw_rad_s2"), "car accel yaw [rad/s²]");
+        assert_eq!(axis_label("f_vertical_hz"), "f vertical [Hz]");
+        assert_eq!(axis_label("lateral_force_n"), "lateral force [N]");
+        assert_eq!(axis_label("t_s"), "t [s]");
+        assert_eq!(axis_label("s_b_vertical"), "S^B vertical [-]");
+        assert_eq!(axis_label("s_v_3"), "S^V 3 [-]");
+        assert_eq!(
+            axis_label("impact_factor_radial"),
+            "impact factor radial [-]"
+        );
+        assert_eq!(axis_label("span"), "span");
+        assert_eq!(
+            y_label(&["vertical_disp_m".into(), "static_vertical_disp_m".into()]),
+            "vertical disp, static vertical disp [m]"
+        );
+        assert_eq!(
+            y_label(&["vertical_disp_m".into(), "t_s".into()]),
+            "vertical disp [m], t [s]"
+        );
+    }
+
+    #[test]
+    fn ticks() {
+        let f = tick_formatter(0.0, 0.6);
+        assert_eq!(f(&(0.1 + 0.2)), "0.3");
+        assert_eq!(f(&1e-17), "0");
+        let f = tick_formatter(200.0, 400.0);
+        assert_eq!(f(&300.0), "300");
+        let f = tick_formatter(0.0, 4e-4);
+        assert_eq!(f(&2.5e-4), "2.5e-4");
+        let f = tick_formatter(1.0, 1.0005);
+        assert_eq!(f(&1.00025), "1.00025");
+    }
+
+    #[test]
+    fn formats_by_extension() {
+        assert_eq!(
+            OutputFormat::from_path(Path::new("a/b.SVG")).unwrap(),
+            OutputFormat::Svg
+        );
+        assert_eq!(
+            OutputFormat::from_path(Path::new("b.png")).unwrap(),
+            OutputFormat::Png
+        );
+        assert!(OutputFormat::from_path(Path::new("b.pdf")).is_err());
+        assert!(OutputFormat::from_path(Path::new("b")).is_err());
+    }
+}

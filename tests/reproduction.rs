@@ -1,0 +1,128 @@
+//! The paper, kept honest (issue: "a release-mode test or a step of .ci/run runs reduced
+//! versions of the key sweeps and asserts the key numbers"): `vbisweep report --quick` runs the
+//! sweeps of `sweeps/paper/` on speed windows around the critical speeds, in-process, and every
+//! check of physics.md §8 it can decide must pass or carry a recorded cause. The key numbers
+//! are asserted by name below as well, so that a check cannot silently turn into "not
+//! reproduced". The full report (`cargo run --release -- report`) writes REPRODUCTION.md.
+//!
+//! Run with `cargo test --release --test reproduction -- --nocapture` to see the table.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use vbisweep::report::{run, ReportOptions, Status};
+
+#[test]
+fn quick_reproduction_meets_the_paper() {
+    let work = tempfile::tempdir().unwrap();
+    let opts = ReportOptions {
+        root: env!("CARGO_MANIFEST_DIR").into(),
+        work: work.path().to_path_buf(),
+        quick: true,
+        threads: 0,
+        figures: None,
+        report: None,
+        verbose: true,
+    };
+    let r = run(&opts).unwrap();
+    println!("{}", r.text_table());
+    let failed: Vec<String> = r
+        .failures()
+        .iter()
+        .map(|c| {
+            format!(
+                "{}: {} (paper {}, engine {})",
+                c.section, c.quantity, c.paper, c.engine
+            )
+        })
+        .collect();
+    assert!(failed.is_empty(), "failed checks:\n{}", failed.join("\n"));
+    assert!(r.runs.iter().all(|x| x.failed == 0), "{:?}", r.runs);
+
+    // Key numbers of physics.md §8 that must pass outright (not merely be explained).
+    let must_pass = [
+        ("sec41", "resonance S^B, vertical (impact-factor peak)"),
+        ("sec41", "resonance S^B, radial (impact-factor peak)"),
+        ("sec41", "moving forces: resonance S^B, vertical"),
+        ("sec41", "moving forces: resonance S^B, radial"),
+        ("sec41", "radial resonance S^B for every radius"),
+        (
+            "sec41",
+            "vertical cancellation: residual vibration at v_can over that at v_res",
+        ),
+        (
+            "sec41",
+            "radial cancellation: residual vibration at v_can over that at v_res",
+        ),
+        ("sec41", "d = 21.33 m: vertical impact factor"),
+        ("sec41", "dimensionless radial impact factor collapses"),
+        (
+            "sec41",
+            "vertical resonance (314.3 km/h): car-body acceleration",
+        ),
+        ("table1", "f_1^V"),
+        ("table1", "f_5^V"),
+        ("table1", "v_res,3,1"),
+        ("table1", "second-order speed v_res,2,2"),
+        ("table1", "second-order speed v_res,3,2"),
+        ("sec42", "mode 3 (vertical): S^V"),
+        (
+            "sec42",
+            "mode 3 (vertical, 102.9 km/h): car-body vertical acceleration, span 10",
+        ),
+        ("table2", "3-span hinged: v_res,1,1"),
+        ("table2", "3-span hinged: v_res,4,1"),
+        ("table2", "7-span hinged: f_8"),
+        (
+            "sec43",
+            "VBI, 3 spans, middle span: vertical first-mode peak only",
+        ),
+        (
+            "sec43",
+            "VBI, 3 spans, middle span: radial first-mode peak only",
+        ),
+        (
+            "sec43",
+            "moving forces, 3 spans, middle span: vertical first-mode peak only",
+        ),
+        ("sec43", "VBI: S_1^B vertical"),
+        ("sec43", "VBI: S_2^B vertical"),
+        ("sec43", "moving forces: S_1^B radial"),
+        (
+            "sec43",
+            "middle span, more spans: lower vertical impact factor",
+        ),
+        (
+            "sec43",
+            "middle span, more spans: lower radial impact factor",
+        ),
+    ];
+    for (section, prefix) in must_pass {
+        let hits: Vec<_> = r
+            .checks
+            .iter()
+            .filter(|c| c.section == section && c.quantity.starts_with(prefix))
+            .collect();
+        assert!(!hits.is_empty(), "no check `{prefix}` in {section}");
+        for c in hits {
+            assert_eq!(
+                c.status,
+                Status::Pass,
+                "{section}: {} (paper {}, engine {})",
+                c.quantity,
+                c.paper,
+                c.engine
+            );
+        }
+    }
+    // Every section is represented and nothing needs more than the reduced sweeps except the
+    // checks marked as such.
+    for section in ["sec41", "table1", "sec42", "table2", "sec43"] {
+        assert!(r.checks.iter().any(|c| c.section == section), "{section}");
+    }
+    let not_run = r
+        .checks
+        .iter()
+        .filter(|c| c.status == Status::NotRun)
+        .count();
+    assert!(not_run <= 3, "{not_run} checks not run");
+}
