@@ -114,6 +114,65 @@ fn quick_reproduction_meets_the_paper() {
             );
         }
     }
+    // The deviations recorded with a cause are exactly these (a check that starts to deviate,
+    // or stops deviating, must be looked at and this list changed with it).
+    let expected_deviations = [
+        ("sec41", "vertical impact-factor peak speed"),
+        ("sec41", "radial impact-factor peak speed"),
+        ("sec42", "mode 1 (lateral-rolling): S^V"),
+        ("sec42", "mode 2 (lateral-rolling): S^V"),
+        (
+            "sec42",
+            "mode 1 (lateral-rolling, 62.2 km/h): car-body lateral acceleration",
+        ),
+        ("table2", "5-span free-mid: f_"),
+        ("table2", "5-span free-mid: v_res"),
+        ("table2", "7-span free-mid: f_"),
+        ("table2", "7-span free-mid: v_res"),
+        ("sec43", "VBI, 3 spans, span 1:"),
+        (
+            "sec43",
+            "VBI, 3 spans: vertical peaks of the first and last spans",
+        ),
+        (
+            "sec43",
+            "VBI, 3 spans: radial peaks of the first and last spans",
+        ),
+        (
+            "sec43",
+            "middle span, more spans: smaller vertical displacement",
+        ),
+        (
+            "sec43",
+            "middle span, more spans: smaller radial displacement",
+        ),
+    ];
+    let deviating: Vec<_> = r
+        .checks
+        .iter()
+        .filter(|c| c.status == Status::NotReproduced)
+        .collect();
+    for c in &deviating {
+        assert!(
+            expected_deviations
+                .iter()
+                .any(|(sec, p)| c.section == *sec && c.quantity.starts_with(p)),
+            "unexpected deviation: {}: {} (paper {}, engine {})",
+            c.section,
+            c.quantity,
+            c.paper,
+            c.engine
+        );
+        assert!(!c.note.is_empty(), "{}: no cause recorded", c.quantity);
+    }
+    for (sec, p) in expected_deviations {
+        assert!(
+            deviating
+                .iter()
+                .any(|c| c.section == sec && c.quantity.starts_with(p)),
+            "expected deviation not seen (now passing?): {sec}: {p}"
+        );
+    }
     // Every section is represented and nothing needs more than the reduced sweeps except the
     // checks marked as such.
     for section in ["sec41", "table1", "sec42", "table2", "sec43"] {

@@ -96,8 +96,10 @@ pub fn peak_near(sp: &[(f64, f64)], x0: f64) -> Option<(f64, f64)> {
 }
 
 /// Number of resonance peaks in a spectrum: strict local maxima that rise by [`PEAK_RISE`]
-/// above the minimum on each side within ±[`PEAK_SIDE_KMH`].
-pub fn count_peaks(sp: &[(f64, f64)]) -> usize {
+/// and by at least `min_rise` (in the units of y) above the minimum on each side within
+/// ±[`PEAK_SIDE_KMH`] (the absolute floor keeps numerical ripple and sign changes of small
+/// values from counting).
+pub fn count_peaks(sp: &[(f64, f64)], min_rise: f64) -> usize {
     (1..sp.len().saturating_sub(1))
         .filter(|&i| {
             let (x, y) = sp[i];
@@ -106,7 +108,8 @@ pub fn count_peaks(sp: &[(f64, f64)]) -> usize {
             }
             let left = argmin(sp, x - PEAK_SIDE_KMH, x).map_or(y, |p| p.1);
             let right = argmin(sp, x, x + PEAK_SIDE_KMH).map_or(y, |p| p.1);
-            y >= (1.0 + PEAK_RISE) * left && y >= (1.0 + PEAK_RISE) * right
+            let rises = |m: f64| y >= (1.0 + PEAK_RISE) * m && y - m >= min_rise;
+            rises(left) && rises(right)
         })
         .count()
 }
@@ -150,7 +153,8 @@ mod tests {
         assert_eq!(peak_near(&sp, 118.0).map(|p| p.0), Some(120.0));
         assert!(peak_near(&sp, 85.0).is_none());
         assert!(peak_near(&sp, 170.0).is_none());
-        assert_eq!(count_peaks(&sp), 2);
+        assert_eq!(count_peaks(&sp, 0.0), 2);
+        assert_eq!(count_peaks(&sp, 1.5), 1);
         assert_eq!(argmin(&sp, 60.0, 100.0).map(|p| p.0 > 60.0), Some(true));
         assert_eq!(at(&sp, 50.2, 0.5), Some(sp[50].1));
         assert_eq!(at(&sp, 50.2, 0.1), None);

@@ -107,6 +107,9 @@ pub struct RunRecord {
     pub failed: usize,
     /// Wall time, s.
     pub wall_s: f64,
+    /// Sum of the jobs' own wall times (timings.parquet), s: the compute the sweep costs from
+    /// scratch on one core.
+    pub job_time_s: f64,
 }
 
 /// What a report run produced.
@@ -209,6 +212,15 @@ impl Ctx<'_> {
         self.sweep_as(&name, file, &[], q)
     }
 
+    /// Run sweep `file` under the name `name`, changed by `q` in full mode; not at all in
+    /// quick mode.
+    fn sweep_full(&mut self, name: &str, file: &str, q: Quick) -> Result<Option<PathBuf>> {
+        if self.opts.quick {
+            return Ok(None);
+        }
+        self.sweep_with(name, file, &[], Some(q))
+    }
+
     /// Run sweep `file` under the name `name`, with `sets` applied in every mode.
     fn sweep_as(
         &mut self,
@@ -217,12 +229,22 @@ impl Ctx<'_> {
         sets: &[&str],
         q: Option<Quick>,
     ) -> Result<Option<PathBuf>> {
-        let name = name.to_string();
         let q = match (self.opts.quick, q) {
             (true, None) => return Ok(None),
             (true, Some(q)) => Some(q),
             (false, _) => None,
         };
+        self.sweep_with(name, file, sets, q)
+    }
+
+    fn sweep_with(
+        &mut self,
+        name: &str,
+        file: &str,
+        sets: &[&str],
+        q: Option<Quick>,
+    ) -> Result<Option<PathBuf>> {
+        let name = name.to_string();
         let mut doc = Doc::load(&self.paper_file(file))?;
         for s in sets {
             doc.apply_set(s)?;
@@ -254,12 +276,16 @@ impl Ctx<'_> {
             },
             &Quiet,
         )?;
+        let wall_s = t0.elapsed().as_secs_f64();
+        let (timings, _) = crate::output::read_table(&out.join("timings.parquet"))?;
+        let job_time_s = data::column(&timings, "wall_time_s")?.iter().sum();
         let rec = RunRecord {
             name,
             jobs: summary.jobs,
             computed: summary.computed,
             failed: summary.failed,
-            wall_s: t0.elapsed().as_secs_f64(),
+            wall_s,
+            job_time_s,
         };
         if self.opts.verbose {
             eprintln!(
@@ -346,12 +372,14 @@ impl Ctx<'_> {
         unit: &str,
         deviation: Option<&str>,
     ) {
-        let (e, pass) = match engine {
+        // A value that was not found is a failure whatever cause is recorded.
+        let (e, pass, deviation) = match engine.filter(|e| e.is_finite()) {
             Some(e) => (
                 format!("{e:.digits$}{unit}"),
                 (e - paper).abs() <= tol + 1e-12,
+                deviation,
             ),
-            None => ("none found".to_string(), false),
+            None => ("none found".to_string(), false, None),
         };
         self.check(
             section,
@@ -377,15 +405,41 @@ impl Ctx<'_> {
         unit: &str,
         deviation: Option<&str>,
     ) {
+        self.rel_floor(
+            section, quantity, paper, engine, tol, 0.0, digits, unit, deviation,
+        );
+    }
+
+    /// [`Ctx::rel`] with an absolute floor on the tolerance (half a unit in the last digit the
+    /// paper prints).
+    #[allow(clippy::too_many_arguments)]
+    fn rel_floor(
+        &mut self,
+        section: &'static str,
+        quantity: &str,
+        paper: f64,
+        engine: f64,
+        tol: f64,
+        floor: f64,
+        digits: usize,
+        unit: &str,
+        deviation: Option<&str>,
+    ) {
         let err = (engine - paper) / paper;
+        let band = (tol * paper.abs()).max(floor);
+        let tol_txt = if floor > 0.0 {
+            format!("±max({} %, {floor}{unit})", 100.0 * tol)
+        } else {
+            format!("±{} %", 100.0 * tol)
+        };
         self.check(
             section,
             quantity,
             format!("{paper}{unit}"),
             format!("{engine:.digits$}{unit} ({:+.2} %)", 100.0 * err),
-            format!("±{} %", 100.0 * tol),
-            err.abs() <= tol,
-            deviation,
+            tol_txt,
+            (engine - paper).abs() <= band + 1e-12,
+            deviation.filter(|_| engine.is_finite()),
         );
     }
 
@@ -591,8 +645,8 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
     let bt = TableKind::Bridge;
     let ifv = spectrum(&d, bt, &base, "speed_kmh", "impact_factor_vertical")?;
     let ifl = spectrum(&d, bt, &base, "speed_kmh", "impact_factor_radial")?;
-    let pv = argmax(&ifv, 292.0, 332.0);
-    let pl = argmax(&ifl, 436.0, 476.0);
+    let pv = peak_near(&ifv, vres_v);
+    let pl = peak_near(&ifl, vres_l);
     cx.abs(
         s,
         "resonance S^B, vertical (impact-factor peak)",
@@ -661,7 +715,7 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
             s,
             "moving forces: resonance S^B, vertical",
             0.78,
-            argmax(&ifv, 292.0, 332.0).map(|p| p.0 / 3.6 / (fv * l)),
+            peak_near(&ifv, vres_v).map(|p| p.0 / 3.6 / (fv * l)),
             0.02,
             3,
             "",
@@ -671,7 +725,7 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
             s,
             "moving forces: resonance S^B, radial",
             0.78,
-            argmax(&ifl, 436.0, 476.0).map(|p| p.0 / 3.6 / (fl * l)),
+            peak_near(&ifl, vres_l).map(|p| p.0 / 3.6 / (fl * l)),
             0.02,
             3,
             "",
@@ -681,7 +735,7 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
             s,
             "moving forces: vertical impact-factor peak speed",
             314.0,
-            argmax(&ifv, 292.0, 332.0).map(|p| p.0),
+            peak_near(&ifv, vres_v).map(|p| p.0),
             2.0,
             1,
             " km/h",
@@ -691,7 +745,7 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
             s,
             "moving forces: radial impact-factor peak speed",
             458.0,
-            argmax(&ifl, 436.0, 476.0).map(|p| p.0),
+            peak_near(&ifl, vres_l).map(|p| p.0),
             2.0,
             1,
             " km/h",
@@ -725,22 +779,30 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
         let w = format!("bridge.radius_m=={r}");
         let wh = [w.as_str(), "train.car_length_m==25"];
         let sp = spectrum(&d, bt, &wh, "speed_kmh", "impact_factor_radial")?;
-        if let Some(p) = argmax(&sp, 436.0, 476.0) {
+        if let Some(p) = peak_near(&sp, vres_l) {
             s_peaks.push(format!("R {r:.0}: {:.3}", p.0 / 3.6 / (fl * l)));
         }
+        // No rows, or no speed shared with R = 5000 m, leaves NaN: the checks then fail.
+        let mut matched = 0;
         for &(x, y) in &sp {
             if let Some(y0) = at(&ref_if, x, 1e-6) {
                 collapse = collapse.max((y - y0).abs() / ref_peak);
+                matched += 1;
             }
+        }
+        if matched == 0 || !ref_peak.is_finite() {
+            collapse = f64::NAN;
         }
         let vd = spectrum(&d, bt, &wh, "speed_kmh", "peak_vertical_disp_m")?;
         let mut dev = 0.0_f64;
+        let mut matched = 0;
         for &(x, y) in &vd {
             if let Some(y0) = at(&ref_vd, x, 1e-6) {
                 dev = dev.max((y - y0).abs() / y0);
+                matched += 1;
             }
         }
-        vert_dev.push((r, dev));
+        vert_dev.push((r, if matched > 0 { dev } else { f64::NAN }));
     }
     let vdev = |r: f64| vert_dev.iter().find(|p| p.0 == r).map_or(f64::NAN, |p| p.1);
     let all_s_ok = s_peaks.iter().all(|t| {
@@ -764,7 +826,7 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
         "one curve",
         format!("{:.2} %", 100.0 * collapse),
         "≤ 5 %",
-        collapse <= 0.05,
+        collapse.is_finite() && collapse <= 0.05,
         None,
     );
     cx.check(
@@ -829,6 +891,35 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
                 ),
                 "< 0.5 and no peak",
                 ratio < 0.5 && peak.is_none(),
+                None,
+            );
+            // Eq. (20): the 21.33 m train's own first resonance, 3.6 f d, falls on a
+            // cancellation speed of the span and is suppressed.
+            let f = if what == "vertical" { fv } else { fl };
+            let v21 = 3.6 * f * 21.33;
+            let y21 = at(&sp21, v21, 0.6).unwrap_or(f64::NAN);
+            let peak = peak_near(&sp21, v21);
+            let ratio = y21 / y25;
+            cx.check(
+                s,
+                format!(
+                    "d = 21.33 m: {what} impact factor at its own v_res = 3.6 f d = {}, ratio to the d = 25 m peak",
+                    kmh(v21)
+                ),
+                "no resonance (L/d = 1.5)",
+                format!("{ratio:.3}{}", if peak.is_some() { ", a peak" } else { ", no peak" }),
+                "< 0.5 and no peak",
+                ratio < 0.5 && peak.is_none(),
+                None,
+            );
+        } else {
+            cx.check(
+                s,
+                format!("d = 21.33 m, {what}: d = 25 m resonance peak"),
+                "present",
+                "none found",
+                "–",
+                false,
                 None,
             );
         }
@@ -929,8 +1020,18 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
                         "{:.2} ({a1:.3} → {a10:.3}; rises {rising} of 9 times)",
                         a10 / a1
                     ),
-                    "> 1",
-                    a10 > a1,
+                    "> 1, rising at least 8 of 9 times",
+                    a10 > a1 && rising >= 8,
+                    None,
+                );
+            } else {
+                cx.check(
+                    s,
+                    format!("{what} resonance: car-body accelerations car by car"),
+                    "grows car by car",
+                    "no data",
+                    "–",
+                    false,
                     None,
                 );
             }
@@ -959,6 +1060,16 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
                     format!("{:.3}", a / b),
                     "< 0.1",
                     a / b < 0.1,
+                    None,
+                );
+            } else {
+                cx.check(
+                    s,
+                    format!("{what} cancellation: residual ratio"),
+                    "≈ 0",
+                    "no data",
+                    "–",
+                    false,
                     None,
                 );
             }
@@ -993,7 +1104,7 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
             )?,
         )?;
         cx.figure(
-            "fig04ef",
+            "fig04e",
             spec(
                 &h,
                 TableKind::Vehicles,
@@ -1003,6 +1114,19 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
                 &["train.car_length_m==25"],
                 &[],
                 "Fig. 4e: peak car-body vertical acceleration, car by car",
+            )?,
+        )?;
+        cx.figure(
+            "fig04f",
+            spec(
+                &h,
+                TableKind::Vehicles,
+                "car",
+                "peak_car_accel_lateral_m_s2",
+                Some("train.speed_kmh"),
+                &["train.car_length_m==25"],
+                &[],
+                "Fig. 4f: peak car-body lateral (radial) acceleration, car by car",
             )?,
         )?;
         let wr = format!("train.speed_kmh=={:.1}", (vres_v * 10.0).round() / 10.0);
@@ -1117,6 +1241,10 @@ const DEV_SEC42_LATERAL: &str = "one car hardly moves this deck sideways (latera
     62 km/h; the seed's China-star data, with which its Fig. 8a/10a were computed, are not \
     available, and the [CAL] fixture only matches its frequencies";
 
+const DEV_SEC42_BRIDGE: &str = "the car's lateral response on this deck is tiny (car-body \
+    lateral acceleration near 1e-5 m/s², see the mode-1 rows), so it feeds nothing back into the \
+    radial deck response: spans 1, 5 and 9 respond alike to 0.1 %";
+
 const DEV_SEC42_ROLL: &str = "the two lateral-rolling modes share the roll DOF; the roll \
     acceleration spectrum peaks about 3 % above S^V = 1 of mode 2 (93-94 km/h)";
 
@@ -1196,20 +1324,16 @@ fn sec42(cx: &mut Ctx<'_>) -> Result<()> {
                 1 => Some(DEV_SEC42_ROLL),
                 _ => None,
             };
-            cx.abs(
-                s,
-                &format!(
-                    "mode {} ({}): S^V of the car-body {name} acceleration peak (0.1 C^V)",
-                    k + 1,
-                    TABLE1[k].1
-                ),
-                1.0,
-                sv,
-                0.02,
-                3,
-                "",
-                dev,
+            let q = format!(
+                "mode {} ({}): S^V of the car-body {name} acceleration peak (0.1 C^V)",
+                k + 1,
+                TABLE1[k].1
             );
+            match (sv, k) {
+                // Mode 1: the missing peak is the recorded deviation (the test pins it).
+                (None, 0) => cx.check(s, q, "1", "no peak", "±0.02", false, dev),
+                _ => cx.abs(s, &q, 1.0, sv, 0.02, 3, "", dev),
+            }
         }
         if !cx.opts.quick {
             // Second-order resonances S^V = 1/2 (v_res,2,2 and v_res,3,2).
@@ -1228,7 +1352,7 @@ fn sec42(cx: &mut Ctx<'_>) -> Result<()> {
                     0.02,
                     3,
                     "",
-                    Some("the second-order response of a single car is weak; no peak rises 10 % above its surroundings"),
+                    Some("the second-order response of a single car is weak; no peak rises 3 % above its surroundings"),
                 );
             }
         } else {
@@ -1312,10 +1436,14 @@ fn sec42(cx: &mut Ctx<'_>) -> Result<()> {
         }
     }
     if let Some(h) = &fig09 {
+        // Finding 3: the vehicle's lateral-rolling and yaw resonance slightly amplifies the
+        // radial displacements of later spans; the vertical effect is marginal.
         for (k, col, what) in [
             (0usize, "peak_radial_disp_m", "radial"),
+            (1, "peak_radial_disp_m", "radial"),
             (3, "peak_radial_disp_m", "radial"),
             (2, "peak_vertical_disp_m", "vertical"),
+            (4, "peak_vertical_disp_m", "vertical"),
         ] {
             let v = (vres[k] * 10.0).round() / 10.0;
             let w = format!("train.speed_kmh=={v:.1}");
@@ -1326,21 +1454,47 @@ fn sec42(cx: &mut Ctx<'_>) -> Result<()> {
                 "span",
                 col,
             )?;
-            if let (Some(a1), Some(a9)) = (at(&sp, 1.0, 0.1), at(&sp, 9.0, 0.1)) {
-                cx.info(
+            let (a1, a5, a9) = (at(&sp, 1.0, 0.1), at(&sp, 5.0, 0.1), at(&sp, 9.0, 0.1));
+            let (Some(a1), Some(a5), Some(a9)) = (a1, a5, a9) else {
+                cx.check(
                     s,
                     format!(
-                        "mode {} ({}): {what} midspan displacement, span 9 over span 1 (0.1 C^V)",
-                        k + 1,
-                        kmh(v)
+                        "mode {}: {what} midspan displacements of spans 1, 5, 9",
+                        k + 1
                     ),
-                    if what == "radial" {
-                        "slightly amplified"
-                    } else {
-                        "marginal"
-                    },
-                    format!("{:.3}", a9 / a1),
-                    "",
+                    "–",
+                    "no data",
+                    "–",
+                    false,
+                    None,
+                );
+                continue;
+            };
+            let q = format!(
+                "mode {} ({}): {what} midspan displacement, spans 5 and 9 over span 1 (0.1 C^V)",
+                k + 1,
+                kmh(v)
+            );
+            let e = format!("{:.4}, {:.4}", a5 / a1, a9 / a1);
+            if what == "radial" {
+                cx.check(
+                    s,
+                    q,
+                    "slightly amplified",
+                    e,
+                    "span 9 > span 1",
+                    a9 > a1,
+                    Some(DEV_SEC42_BRIDGE),
+                );
+            } else {
+                cx.check(
+                    s,
+                    q,
+                    "marginal",
+                    e,
+                    "within 5 % of span 1",
+                    (a9 / a1 - 1.0).abs() < 0.05,
+                    None,
                 );
             }
         }
@@ -1386,9 +1540,10 @@ struct T2 {
     deviation: Option<&'static str>,
 }
 
-const DEV_FREE_MID: &str = "physics.md §4.6: with A = m/2500 and R = 5000 m (both assumed) the \
-    engine's free-mid lateral modes of the 5- and 7-span decks differ from the seed's; the \
-    seed's values cannot be matched by any one radius and area";
+const DEV_FREE_MID: &str = "the seed states neither R nor A for Sec. 4.3 (the engine uses \
+    R = 5000 m, A = m/2500); the low free-mid lateral modes depend on both through the in-plane \
+    arch effect, and the seed's 0.60 Hz (5 spans) lies below the straight-beam value over the \
+    whole length, 0.818 Hz, which arch stiffening cannot produce (physics.md §4.6)";
 
 // The seed's Table 2 values (3.14 Hz is a frequency, not π).
 #[allow(clippy::approx_constant)]
@@ -1487,15 +1642,29 @@ fn table2(cx: &mut Ctx<'_>) -> Result<()> {
         let model = BridgeModel::build(&spec)?;
         let ms = modes(&model, ModeSelection::Count(t.modes.len()))?;
         for (k, &(f, kind)) in t.modes.iter().enumerate() {
-            let Some(m) = ms.get(k) else { continue };
+            let Some(m) = ms.get(k) else {
+                cx.check(
+                    s,
+                    format!("{}: mode {}", t.label, k + 1),
+                    format!("{f} Hz"),
+                    "missing",
+                    "–",
+                    false,
+                    None,
+                );
+                continue;
+            };
             // The 2.28 L / 2.84 V modes of the free-mid decks are the hinged ones: not affected.
             let dev = if f >= 2.0 { None } else { t.deviation };
-            cx.rel(
+            // The paper prints two decimals: the tolerance is 1 % or half a unit of the last
+            // digit, whichever is larger.
+            cx.rel_floor(
                 s,
                 &format!("{}: f_{}", t.label, k + 1),
                 f,
                 m.frequency_hz,
                 0.01,
+                0.005,
                 4,
                 " Hz",
                 dev,
@@ -1538,7 +1707,6 @@ fn table2(cx: &mut Ctx<'_>) -> Result<()> {
 
 fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
     let s = "sec43";
-    let l = 56.0;
     let w = |c: f64| (c - 20.0, c + 20.0, 2.0);
     let fig14 = cx.sweep(
         "fig14_sec43_3span_spectra.toml",
@@ -1556,17 +1724,14 @@ fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
             &[speed_axis(&[(245.0, 265.0, 2.5), (196.0, 212.0, 4.0)])],
         ),
     )?;
-    let fig16 = cx.sweep(
-        "fig16_sec43_span_count_radial.toml",
-        quick(
-            &[],
-            &["train.speed_kmh", "bridge.spans"],
-            &[
-                "bridge.spans=3".to_string(),
-                speed_axis(&[(76.0, 108.0, 2.0)]),
-            ],
-        ),
+    let fig15mf = cx.sweep_as(
+        "fig15_sec43_span_count_moving_force",
+        "fig15_sec43_span_count.toml",
+        &["vehicle.model=\"moving-force\""],
+        None,
     )?;
+    // Needs the whole low-speed range (12-110 km/h): not run in quick mode.
+    let fig16 = cx.sweep("fig16_sec43_span_count_radial.toml", None)?;
     let fig12 = cx.sweep("fig12_13_sec43_3span_time_histories.toml", None)?;
     let bt = TableKind::Bridge;
     if let Some(d) = &fig14 {
@@ -1607,8 +1772,8 @@ fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
                 mx(&iv, 255.0),
                 mx(&dr, 204.0),
                 mx(&ir, 204.0),
-                count_peaks(&iv),
-                count_peaks(&ir),
+                count_peaks(&iv, MIN_PEAK_RISE_IF),
+                count_peaks(&ir, MIN_PEAK_RISE_IF),
             ));
             // Dynamic increment (peak − static) and the static part, at the vertical peak.
             let sv = spectrum(d, bt, &whr, "speed_kmh", "static_vertical_disp_m")?;
@@ -1767,46 +1932,71 @@ fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
             }
         }
     }
-    if let Some(d) = &fig16 {
-        // Free-mid: the dimensionless critical speed stays at 0.45.
-        let counts: &[usize] = if cx.opts.quick { &[3] } else { &[3, 5, 7] };
-        for &n in counts {
-            let doc = Doc::load(&cx.paper_file(TABLE2[(n - 3) + 1].file))?;
-            let model = BridgeModel::build(&scenario::bridge_spec(&doc)?)?;
-            let ms = modes(&model, ModeSelection::Count(3))?;
-            // Quick: the second free-mid mode of the 3-span deck (92 km/h); full: the first.
-            let k = usize::from(cx.opts.quick);
-            let f = ms.get(k).map_or(f64::NAN, |m| m.frequency_hz);
-            let vc = 3.6 * f * 25.0;
-            let mut best: Option<(f64, f64, usize)> = None;
-            for span in 1..=n {
-                let wh = [format!("bridge.spans=={n}"), format!("span=={span}")];
-                let whr: Vec<&str> = wh.iter().map(String::as_str).collect();
-                // The dimensional radial response grows with v²/R: the peak is read from the
-                // impact factor.
-                let sp = spectrum(d, bt, &whr, "speed_kmh", "impact_factor_radial")?;
-                if let Some(p) = peak_near(&sp, vc) {
-                    if best.is_none_or(|b| p.1 > b.1) {
-                        best = Some((p.0, p.1, span));
-                    }
-                }
-            }
-            cx.abs(
-                s,
-                &format!(
-                    "free-mid, {n} spans: S^B of the radial impact-factor peak near {} (mode {})",
-                    kmh(vc),
-                    k + 1
-                ),
-                0.45,
-                best.map(|b| b.0 / 3.6 / (f * l)),
-                0.02,
-                3,
-                "",
-                Some(DEV_ADDED_MASS),
-            );
+    if let Some(d) = &fig15mf {
+        let mut counts = Vec::new();
+        for n in [3usize, 5, 7] {
+            let wh = [
+                format!("bridge.spans=={n}"),
+                format!("span=={}", n.div_ceil(2)),
+            ];
+            let whr: Vec<&str> = wh.iter().map(String::as_str).collect();
+            let iv = spectrum(d, bt, &whr, "speed_kmh", "impact_factor_vertical")?;
+            let ir = spectrum(d, bt, &whr, "speed_kmh", "impact_factor_radial")?;
+            counts.push((
+                n,
+                count_peaks(&iv, MIN_PEAK_RISE_IF),
+                count_peaks(&ir, MIN_PEAK_RISE_IF),
+            ));
         }
-        let sts: &[usize] = if cx.opts.quick { &[3] } else { &[3, 5, 7] };
+        let txt = counts
+            .iter()
+            .map(|r| format!("{}: {} V, {} R", r.0, r.1, r.2))
+            .collect::<Vec<_>>()
+            .join("; ");
+        let total = |k: usize| counts[k].1 + counts[k].2;
+        cx.check(
+            s,
+            "moving forces, more spans: more peaks in the middle-span impact-factor spectra (150–400 km/h)",
+            "5 and 7 spans > 3 spans",
+            txt,
+            "5 > 3 and 7 > 3",
+            total(1) > total(0) && total(2) > total(0),
+            None,
+        );
+    }
+    if fig16.is_none() {
+        cx.not_run(
+            s,
+            "free-mid: critical speeds and S^B = 0.45 (Fig. 16)",
+            "0.45",
+        );
+    }
+    // Free-mid under moving forces on a fine grid around every free-mid critical speed (the
+    // multibody sweep's grid is coarse at these low speeds, where a job costs up to 40 s).
+    if !cx.opts.quick {
+        let mut dirs: Vec<(usize, PathBuf)> = Vec::new();
+        for n in [3usize, 5, 7] {
+            let vcs = free_mid_speeds(cx, n)?;
+            let windows: Vec<(f64, f64, f64)> = vcs
+                .iter()
+                .map(|&(_, vc)| (0.85 * vc, 1.10 * vc, (0.01 * vc).max(0.1)))
+                .collect();
+            let name = format!("fig16_sec43_free_mid_{n}span_moving_force");
+            let q = Quick {
+                sets: vec!["vehicle.model=\"moving-force\"".to_string()],
+                drop: vec!["train.speed_kmh", "bridge.spans"],
+                axes: vec![format!("bridge.spans={n}"), speed_axis(&windows)],
+            };
+            if let Some(d) = cx.sweep_full(&name, "fig16_sec43_span_count_radial.toml", q)? {
+                dirs.push((n, d));
+            }
+        }
+        free_mid(cx, &dirs, "moving forces", true)?;
+    }
+    if let Some(d) = &fig16 {
+        let dirs: Vec<(usize, PathBuf)> = [3, 5, 7].iter().map(|&n| (n, d.clone())).collect();
+        free_mid(cx, &dirs, "VBI", false)?;
+        let sts: &[usize] = &[3, 5, 7];
         for &n in sts {
             let wh = format!("bridge.spans=={n}");
             cx.figure(
@@ -1936,14 +2126,21 @@ fn render(r: &Report, opts: &ReportOptions, path: &Path) -> String {
             ));
         } else if key == "runs" {
             out.push_str(
-                "| sweep | jobs | computed | failed | wall time (s) |\n|---|---|---|---|---|\n",
+                "| sweep | jobs | computed in this run | failed | wall time of this run (s) | job time (s) |\n|---|---|---|---|---|---|\n",
             );
             for run in &r.runs {
                 out.push_str(&format!(
-                    "| `{}` | {} | {} | {} | {:.1} |\n",
-                    run.name, run.jobs, run.computed, run.failed, run.wall_s
+                    "| `{}` | {} | {} | {} | {:.1} | {:.1} |\n",
+                    run.name, run.jobs, run.computed, run.failed, run.wall_s, run.job_time_s
                 ));
             }
+        } else if key == "compute" {
+            let t: f64 = r.runs.iter().map(|x| x.job_time_s).sum();
+            let n: usize = r.runs.iter().map(|x| x.jobs).sum();
+            out.push_str(&format!(
+                "{t:.0} s ({:.1} min) of job time over {n} jobs (the sum of the jobs' own wall times, timings.parquet)",
+                t / 60.0
+            ));
         } else if key == "wall" {
             out.push_str(&format!("{:.0} s ({:.1} min)", r.wall_s, r.wall_s / 60.0));
         } else {
@@ -1956,9 +2153,8 @@ fn render(r: &Report, opts: &ReportOptions, path: &Path) -> String {
     out
 }
 
-const DEV_ADDED_MASS: &str = "the fifteen cars (2.3 t/m) ride rigidly on a light deck \
-    (11.69 t/m) and lower its loaded frequencies; the VBI peaks sit 3–5 % below the critical \
-    speeds of the empty bridge, and S^B on the empty bridge's frequency falls with them";
+/// Smallest rise of an impact-factor peak that is counted (0.01 = 1 % of the static response).
+const MIN_PEAK_RISE_IF: f64 = 0.01;
 
 const DEV_SPAN_COUNT: &str = "the middle span of the 5-span deck (span 3) carries a larger \
     static deflection under the fifteen cars than that of the 3-span deck (see the static parts \
@@ -2018,7 +2214,7 @@ fn three_span(
             format!("{}; {}", show(*a), show(*b)),
             "both present",
             a.is_some() && b.is_some(),
-            dev_end,
+            if span == 1 { dev_end } else { None },
         );
         let (a, b, _) = &peaks_l[span - 1];
         cx.check(
@@ -2030,7 +2226,7 @@ fn three_span(
             format!("{}; {}", show(*a), show(*b)),
             "both present",
             a.is_some() && b.is_some(),
-            dev_end,
+            if span == 1 { dev_end } else { None },
         );
     }
     let (a, b, _) = &peaks_v[1];
@@ -2076,6 +2272,32 @@ fn three_span(
         "",
         None,
     );
+    cx.abs(
+        s,
+        &format!("{model}: S_2^B radial (end-span impact-factor peak near 262 km/h, on f_1)"),
+        0.58,
+        peaks_l[0].1.or(peaks_l[2].1).map(|p| p.0 / 3.6 / (fl * l)),
+        0.02,
+        3,
+        "",
+        None,
+    );
+    // The first span's peak against its static maximum (the static part is largest when only
+    // that span is loaded, at the head of the train).
+    if let Some((v, _)) = peaks_v[1].0 {
+        let pk = at(&sv(1, "peak_vertical_disp_m")?, v, 0.6).unwrap_or(f64::NAN);
+        let st = at(&sv(1, "static_vertical_disp_m")?, v, 0.6).unwrap_or(f64::NAN);
+        cx.info(
+            s,
+            format!(
+                "{model}, 3 spans at {}: first-span peak over its static maximum",
+                kmh(v)
+            ),
+            "–",
+            format!("{:.3} ({pk:.3e} / {st:.3e} m)", pk / st),
+            "",
+        );
+    }
     // Middle span: smaller dimensional, larger dimensionless response; ends alike.
     for (what, pk, dcol, icol) in [
         (
@@ -2091,7 +2313,18 @@ fn three_span(
             "impact_factor_radial",
         ),
     ] {
-        let Some((v, _)) = pk else { continue };
+        let Some((v, _)) = pk else {
+            cx.check(
+                s,
+                format!("{model}, 3 spans: {what} middle-span first-mode peak"),
+                "present",
+                "none found",
+                "–",
+                false,
+                None,
+            );
+            continue;
+        };
         let get = |span: usize, col: &str| -> Result<f64> {
             Ok(at(&sv(span, col)?, v, 0.6).unwrap_or(f64::NAN))
         };
@@ -2215,3 +2448,86 @@ fn three_span(
     )?;
     Ok(())
 }
+
+/// The free-mid lateral modes of the `n`-span deck below 2 Hz whose critical speed
+/// 3.6 f d (d = 25 m) is at most 110 km/h: (frequency, speed).
+fn free_mid_speeds(cx: &Ctx<'_>, n: usize) -> Result<Vec<(f64, f64)>> {
+    let doc = Doc::load(&cx.paper_file(TABLE2[(n - 3) + 1].file))?;
+    let model = BridgeModel::build(&scenario::bridge_spec(&doc)?)?;
+    Ok(modes(&model, ModeSelection::Count(6))?
+        .iter()
+        .filter(|m| m.kind.name() == "lateral" && m.frequency_hz < 2.0)
+        .map(|m| (m.frequency_hz, 3.6 * m.frequency_hz * 25.0))
+        .filter(|&(_, v)| v <= 110.0)
+        .collect())
+}
+
+/// Fig. 16 statements on free-mid decks: a radial peak near every free-mid critical speed
+/// (Table 2) and S^B = 0.45 for the first. Peaks are read from the radial impact factor (the
+/// dimensional radial response grows with v²/R), the best over the spans; a maximum at the edge
+/// of the sampled speeds is not a peak. `checks`: checks, or information rows.
+fn free_mid(cx: &mut Ctx<'_>, dirs: &[(usize, PathBuf)], model: &str, checks: bool) -> Result<()> {
+    let s = "sec43";
+    let (l, bt) = (56.0, TableKind::Bridge);
+    for (n, d) in dirs {
+        let n = *n;
+        for (k, &(f, vc)) in free_mid_speeds(cx, n)?.iter().enumerate() {
+            let mut best: Option<(f64, f64, usize)> = None;
+            for span in 1..=n {
+                let wh = [format!("bridge.spans=={n}"), format!("span=={span}")];
+                let whr: Vec<&str> = wh.iter().map(String::as_str).collect();
+                let sp = spectrum(d, bt, &whr, "speed_kmh", "impact_factor_radial")?;
+                if let Some(p) = peak_near(&sp, vc) {
+                    if best.is_none_or(|b| p.1 > b.1) {
+                        best = Some((p.0, p.1, span));
+                    }
+                }
+            }
+            let sb = best.map(|b| b.0 / 3.6 / (f * l));
+            let shown = best.map_or("no peak".to_string(), |b| {
+                format!(
+                    "peak at {} (span {}), S^B {:.3}",
+                    kmh(b.0),
+                    b.2,
+                    b.0 / 3.6 / (f * l)
+                )
+            });
+            let q = if k == 0 {
+                format!(
+                    "{model}, free-mid, {n} spans: S^B of the radial peak near v_res,1,1 = {}",
+                    kmh(vc)
+                )
+            } else {
+                format!(
+                    "{model}, free-mid, {n} spans: radial peak near v_res,{},1 = {}",
+                    k + 1,
+                    kmh(vc)
+                )
+            };
+            match (checks, k) {
+                (true, 0) => cx.abs(s, &q, 0.45, sb, 0.02, 3, "", None),
+                (true, _) => cx.check(
+                    s,
+                    q,
+                    "peak (Table 2)",
+                    shown,
+                    "present",
+                    best.is_some(),
+                    None,
+                ),
+                (false, _) => cx.info(
+                    s,
+                    q,
+                    if k == 0 { "0.45" } else { "peak (Table 2)" },
+                    shown,
+                    INFO_FREE_MID_GRID,
+                ),
+            }
+        }
+    }
+    Ok(())
+}
+
+const INFO_FREE_MID_GRID: &str = "read on the multibody sweep's speed grid, which is coarse at \
+    these low speeds (a 7-span multibody job at 12 km/h simulates about 230 s); the checks are \
+    made on the moving-force rows, on a fine grid";
