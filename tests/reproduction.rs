@@ -21,7 +21,7 @@ fn quick_reproduction_meets_the_paper() {
         threads: 0,
         figures: None,
         report: None,
-        verbose: true,
+        on_sweep: Some(|r| eprintln!("{}: {} jobs, {:.1} s", r.name, r.jobs, r.wall_s)),
     };
     let r = run(&opts).unwrap();
     println!("{}", r.text_table());

@@ -636,7 +636,12 @@ fn cmd_report(
         work,
         quick,
         threads,
-        verbose: true,
+        on_sweep: Some(|r: &crate::report::RunRecord| {
+            eprintln!(
+                "report: {} — {} jobs ({} computed, {} failed), {:.1} s",
+                r.name, r.jobs, r.computed, r.failed, r.wall_s
+            )
+        }),
     };
     let r = crate::report::run(&opts)?;
     print!("{}", r.text_table());

@@ -43,8 +43,9 @@ pub struct ReportOptions {
     pub figures: Option<PathBuf>,
     /// Where to write the report; `None` writes none.
     pub report: Option<PathBuf>,
-    /// Print a line per sweep to stderr.
-    pub verbose: bool,
+    /// Called after each sweep (progress reporting is the caller's: the library prints
+    /// nothing).
+    pub on_sweep: Option<fn(&RunRecord)>,
 }
 
 /// Outcome of one check.
@@ -287,11 +288,8 @@ impl Ctx<'_> {
             wall_s,
             job_time_s,
         };
-        if self.opts.verbose {
-            eprintln!(
-                "report: {} — {} jobs ({} computed, {} failed), {:.1} s",
-                rec.name, rec.jobs, rec.computed, rec.failed, rec.wall_s
-            );
+        if let Some(f) = self.opts.on_sweep {
+            f(&rec);
         }
         self.runs.push(rec);
         Ok(Some(out))
