@@ -641,129 +641,16 @@ fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
         None,
     );
     let bt = TableKind::Bridge;
-    let ifv = spectrum(&d, bt, &base, "speed_kmh", "impact_factor_vertical")?;
-    let ifl = spectrum(&d, bt, &base, "speed_kmh", "impact_factor_radial")?;
-    let pv = peak_near(&ifv, vres_v);
-    let pl = peak_near(&ifl, vres_l);
-    cx.abs(
-        s,
-        "resonance S^B, vertical (impact-factor peak)",
-        0.78,
-        pv.map(|p| p.0 / 3.6 / (fv * l)),
-        0.02,
-        3,
-        "",
-        None,
-    );
-    cx.abs(
-        s,
-        "resonance S^B, radial (impact-factor peak)",
-        0.78,
-        pl.map(|p| p.0 / 3.6 / (fl * l)),
-        0.02,
-        3,
-        "",
-        None,
-    );
-    cx.abs(
-        s,
-        "vertical impact-factor peak speed",
-        314.0,
-        pv.map(|p| p.0),
-        2.0,
-        1,
-        " km/h",
-        Some(DEV_SEC41_SPEED),
-    );
-    cx.abs(
-        s,
-        "radial impact-factor peak speed",
-        458.0,
-        pl.map(|p| p.0),
-        2.0,
-        1,
-        " km/h",
-        Some(DEV_SEC41_SPEED),
-    );
-    // Cancellation: the free vibration after the train has left vanishes.
-    let rv = spectrum(&d, bt, &base, "speed_kmh", "residual_vertical_amplitude_m")?;
-    let rl = spectrum(&d, bt, &base, "speed_kmh", "residual_radial_amplitude_m")?;
-    let show = |p: Option<(f64, f64)>| p.map_or("–".to_string(), |p| kmh(p.0));
-    cx.info(
-        s,
-        "cancellation, vertical: speed of the smallest residual vibration (250–290 km/h)",
-        "268 km/h (Eq. 18)",
-        show(argmin(&rv, 250.0, 290.0)),
-        INFO_RESIDUAL_MIN,
-    );
-    cx.info(
-        s,
-        "cancellation, radial: speed of the smallest residual vibration (370–410 km/h)",
-        "391 km/h (Eq. 18)",
-        show(argmin(&rl, 370.0, 410.0)),
-        INFO_RESIDUAL_MIN,
-    );
+    let crit = Sec41Speeds {
+        fv,
+        fl,
+        vres_v,
+        vres_l,
+    };
+    let (ifl, pv, pl) = sec41_peaks(cx, &d, "", &crit, Some(DEV_SEC41_SPEED))?;
     // The same under moving forces (the loading of Eqs. 17-18 without the cars' suspension).
     if let Some(m) = &fig05mf {
-        let ifv = spectrum(m, bt, &base, "speed_kmh", "impact_factor_vertical")?;
-        let ifl = spectrum(m, bt, &base, "speed_kmh", "impact_factor_radial")?;
-        let rv = spectrum(m, bt, &base, "speed_kmh", "residual_vertical_amplitude_m")?;
-        let rl = spectrum(m, bt, &base, "speed_kmh", "residual_radial_amplitude_m")?;
-        cx.abs(
-            s,
-            "moving forces: resonance S^B, vertical",
-            0.78,
-            peak_near(&ifv, vres_v).map(|p| p.0 / 3.6 / (fv * l)),
-            0.02,
-            3,
-            "",
-            None,
-        );
-        cx.abs(
-            s,
-            "moving forces: resonance S^B, radial",
-            0.78,
-            peak_near(&ifl, vres_l).map(|p| p.0 / 3.6 / (fl * l)),
-            0.02,
-            3,
-            "",
-            None,
-        );
-        cx.abs(
-            s,
-            "moving forces: vertical impact-factor peak speed",
-            314.0,
-            peak_near(&ifv, vres_v).map(|p| p.0),
-            2.0,
-            1,
-            " km/h",
-            None,
-        );
-        cx.abs(
-            s,
-            "moving forces: radial impact-factor peak speed",
-            458.0,
-            peak_near(&ifl, vres_l).map(|p| p.0),
-            2.0,
-            1,
-            " km/h",
-            None,
-        );
-        let show = |p: Option<(f64, f64)>| p.map_or("–".to_string(), |p| kmh(p.0));
-        cx.info(
-            s,
-            "moving forces: cancellation, vertical: speed of the smallest residual vibration",
-            "268 km/h (Eq. 18)",
-            show(argmin(&rv, 250.0, 290.0)),
-            INFO_RESIDUAL_MIN,
-        );
-        cx.info(
-            s,
-            "moving forces: cancellation, radial: speed of the smallest residual vibration",
-            "391 km/h (Eq. 18)",
-            show(argmin(&rl, 370.0, 410.0)),
-            INFO_RESIDUAL_MIN,
-        );
+        sec41_peaks(cx, m, "moving forces: ", &crit, None)?;
     }
     // Radii.
     let radii = [1000.0, 2000.0, 5000.0];
@@ -2529,3 +2416,80 @@ fn free_mid(cx: &mut Ctx<'_>, dirs: &[(usize, PathBuf)], model: &str, checks: bo
 const INFO_FREE_MID_GRID: &str = "read on the multibody sweep's speed grid, which is coarse at \
     these low speeds (a 7-span multibody job at 12 km/h simulates about 230 s); the checks are \
     made on the moving-force rows, on a fine grid";
+
+/// The engine's Sec. 4.1 frequencies and resonance speeds (R = 5000 m, d = 25 m).
+struct Sec41Speeds {
+    fv: f64,
+    fl: f64,
+    vres_v: f64,
+    vres_l: f64,
+}
+
+/// Sec. 4.1 resonance and cancellation rows of one sweep (`label`: prefix naming the vehicle
+/// model, empty for the multibody cars): S^B and speed of the impact-factor peaks, and the speed
+/// of the smallest residual vibration. Returns the radial impact-factor spectrum and the peaks.
+#[allow(clippy::type_complexity)]
+fn sec41_peaks(
+    cx: &mut Ctx<'_>,
+    d: &Path,
+    label: &str,
+    c: &Sec41Speeds,
+    speed_dev: Option<&str>,
+) -> Result<(Vec<(f64, f64)>, Option<(f64, f64)>, Option<(f64, f64)>)> {
+    let (s, l, bt) = ("sec41", 32.0, TableKind::Bridge);
+    let base = ["bridge.radius_m==5000", "train.car_length_m==25"];
+    let ifv = spectrum(d, bt, &base, "speed_kmh", "impact_factor_vertical")?;
+    let ifl = spectrum(d, bt, &base, "speed_kmh", "impact_factor_radial")?;
+    let pv = peak_near(&ifv, c.vres_v);
+    let pl = peak_near(&ifl, c.vres_l);
+    for (what, pk, f, paper) in [("vertical", pv, c.fv, 314.0), ("radial", pl, c.fl, 458.0)] {
+        cx.abs(
+            s,
+            &format!("{label}resonance S^B, {what} (impact-factor peak)"),
+            0.78,
+            pk.map(|p| p.0 / 3.6 / (f * l)),
+            0.02,
+            3,
+            "",
+            None,
+        );
+        cx.abs(
+            s,
+            &format!("{label}{what} impact-factor peak speed"),
+            paper,
+            pk.map(|p| p.0),
+            2.0,
+            1,
+            " km/h",
+            speed_dev,
+        );
+    }
+    // Cancellation: the free vibration after the train has left vanishes.
+    let show = |p: Option<(f64, f64)>| p.map_or("–".to_string(), |p| kmh(p.0));
+    for (what, col, lo, hi, paper) in [
+        (
+            "vertical",
+            "residual_vertical_amplitude_m",
+            250.0,
+            290.0,
+            "268 km/h (Eq. 18)",
+        ),
+        (
+            "radial",
+            "residual_radial_amplitude_m",
+            370.0,
+            410.0,
+            "391 km/h (Eq. 18)",
+        ),
+    ] {
+        let r = spectrum(d, bt, &base, "speed_kmh", col)?;
+        cx.info(
+            s,
+            format!("{label}cancellation, {what}: speed of the smallest residual vibration ({lo:.0}–{hi:.0} km/h)"),
+            paper,
+            show(argmin(&r, lo, hi)),
+            INFO_RESIDUAL_MIN,
+        );
+    }
+    Ok((ifl, pv, pl))
+}
