@@ -540,33 +540,22 @@ const INFO_RESIDUAL_MIN: &str = "Eq. (18) is where the undamped first-mode resid
 
 fn sec41(cx: &mut Ctx<'_>) -> Result<()> {
     let s = "sec41";
+    // Quick mode: the cancellation and resonance windows, vertical and radial.
+    let windows = speed_axis(&[
+        (250.0, 290.0, 1.0),
+        (292.0, 332.0, 1.0),
+        (370.0, 410.0, 1.0),
+        (436.0, 476.0, 1.0),
+    ]);
     let fig05 = cx.sweep(
         "fig05_sec41_speed_radius.toml",
-        quick(
-            &[],
-            &["train.speed_kmh"],
-            &[speed_axis(&[
-                (250.0, 290.0, 1.0),
-                (292.0, 332.0, 1.0),
-                (370.0, 410.0, 1.0),
-                (436.0, 476.0, 1.0),
-            ])],
-        ),
+        quick(&[], &["train.speed_kmh"], std::slice::from_ref(&windows)),
     )?;
     let fig05mf = cx.sweep_as(
         "fig05_sec41_speed_radius_moving_force",
         "fig05_sec41_speed_radius.toml",
         &["vehicle.model=\"moving-force\""],
-        quick(
-            &[],
-            &["train.speed_kmh"],
-            &[speed_axis(&[
-                (250.0, 290.0, 1.0),
-                (292.0, 332.0, 1.0),
-                (370.0, 410.0, 1.0),
-                (436.0, 476.0, 1.0),
-            ])],
-        ),
+        quick(&[], &["train.speed_kmh"], std::slice::from_ref(&windows)),
     )?;
     let fig04 = cx.sweep("fig04_sec41_time_histories.toml", quick(&[], &[], &[]))?;
     let Some(d) = fig05 else {
@@ -1593,13 +1582,11 @@ fn table2(cx: &mut Ctx<'_>) -> Result<()> {
 fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
     let s = "sec43";
     let w = |c: f64| (c - 20.0, c + 20.0, 2.0);
+    // Quick mode: ±20 km/h around the 3-span critical speeds (Table 2).
+    let windows14 = speed_axis(&[w(204.0), w(255.0), w(262.0), w(327.0)]);
     let fig14 = cx.sweep(
         "fig14_sec43_3span_spectra.toml",
-        quick(
-            &[],
-            &["train.speed_kmh"],
-            &[speed_axis(&[w(204.0), w(255.0), w(262.0), w(327.0)])],
-        ),
+        quick(&[], &["train.speed_kmh"], std::slice::from_ref(&windows14)),
     )?;
     let fig15 = cx.sweep(
         "fig15_sec43_span_count.toml",
@@ -1628,11 +1615,7 @@ fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
         "fig14_sec43_3span_spectra_moving_force",
         "fig14_sec43_3span_spectra.toml",
         &["vehicle.model=\"moving-force\""],
-        quick(
-            &[],
-            &["train.speed_kmh"],
-            &[speed_axis(&[w(204.0), w(255.0), w(262.0), w(327.0)])],
-        ),
+        quick(&[], &["train.speed_kmh"], std::slice::from_ref(&windows14)),
     )?;
     if let Some(d) = &fig14mf {
         three_span(cx, d, "moving forces", None, false)?;
