@@ -11,7 +11,8 @@
 //! 1 (> 20 Hz); lateral F = 0.8 f² (0.5-5.4 Hz), 650/f² (5.4-26 Hz), 1 (> 26 Hz); lines below
 //! 0.5 Hz are left out. The constants are [STD] values quoted from secondary sources.
 
-use rustfft::{num_complex::Complex, FftPlanner};
+use rustfft::num_complex::Complex;
+pub use rustfft::FftPlanner;
 
 /// Direction of a Sperling index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,12 +49,22 @@ fn weight(f: f64, dir: RideDirection) -> f64 {
 /// Sperling ride index of an acceleration history sampled at `dt` (s), in m/s².
 /// Returns NaN for histories shorter than 2 s (no spectral line at 0.5 Hz).
 pub fn sperling(accel: &[f64], dt: f64, dir: RideDirection) -> f64 {
+    sperling_with(&mut FftPlanner::new(), accel, dt, dir)
+}
+
+/// [`sperling`] with a caller's FFT planner, so that the cars of one run (histories of one
+/// length) share one FFT plan.
+pub fn sperling_with(
+    planner: &mut FftPlanner<f64>,
+    accel: &[f64],
+    dt: f64,
+    dir: RideDirection,
+) -> f64 {
     let n = accel.len();
     if n < 4 || !(dt > 0.0) || (n as f64) * dt < 2.0 {
         return f64::NAN;
     }
     let mut buf: Vec<Complex<f64>> = accel.iter().map(|&a| Complex::new(a, 0.0)).collect();
-    let mut planner = FftPlanner::new();
     planner.plan_fft_forward(n).process(&mut buf);
     let df = 1.0 / (n as f64 * dt);
     let mut sum = 0.0;
@@ -64,8 +75,8 @@ pub fn sperling(accel: &[f64], dt: f64, dir: RideDirection) -> f64 {
         }
         let scale = if 2 * k == n { 1.0 } else { 2.0 };
         let amp = scale * c.norm() / n as f64;
-        let w = 3.57 * (amp.powi(3) * weight(f, dir) / f).powf(0.1);
-        sum += w.powi(10);
+        // W_i¹⁰ = 3.57¹⁰ a_i³ F(f_i) / f_i
+        sum += 3.57_f64.powi(10) * amp * amp * amp * weight(f, dir) / f;
     }
     sum.powf(0.1)
 }

@@ -2,7 +2,7 @@
 //! No I/O and no threads here.
 
 use crate::error::Result;
-use crate::reduce::{sperling, RideDirection};
+use crate::reduce::{sperling_with, FftPlanner, RideDirection};
 use crate::scenario::{Scenario, VehicleModel};
 use crate::solver::vbi::{CarModel, CarRecord, VbiRun};
 use crate::solver::{
@@ -196,7 +196,7 @@ pub fn sprung_mass_car(
     )
 }
 
-fn car_outcome(k: usize, r: &CarRecord, dt: f64) -> CarOutcome {
+fn car_outcome(planner: &mut FftPlanner<f64>, k: usize, r: &CarRecord, dt: f64) -> CarOutcome {
     let p0 = r.static_wheel_load;
     CarOutcome {
         car: k + 1,
@@ -215,8 +215,8 @@ fn car_outcome(k: usize, r: &CarRecord, dt: f64) -> CarOutcome {
             f64::NAN
         },
         peak_lateral_wheelset_force_n: r.max_lateral_force,
-        sperling_vertical: sperling(&r.accel_vertical, dt, RideDirection::Vertical),
-        sperling_lateral: sperling(&r.accel_lateral, dt, RideDirection::Lateral),
+        sperling_vertical: sperling_with(planner, &r.accel_vertical, dt, RideDirection::Vertical),
+        sperling_lateral: sperling_with(planner, &r.accel_lateral, dt, RideDirection::Lateral),
     }
 }
 
@@ -287,11 +287,13 @@ pub fn simulate_recorded(
                 keep_histories: true,
             };
             let out = run.run_recorded(history, vehicles)?;
+            // One FFT plan for all the cars' histories (they have one length).
+            let mut planner = FftPlanner::new();
             let cars = out
                 .cars
                 .iter()
                 .enumerate()
-                .map(|(k, r)| car_outcome(k, r, out.dt))
+                .map(|(k, r)| car_outcome(&mut planner, k, r, out.dt))
                 .collect();
             (out.points, cars, out.constraint_drift, out.steps, freqs)
         }

@@ -230,6 +230,31 @@ fn tables_are_identical_for_1_2_and_7_threads() {
     }
 }
 
+/// The coupled multibody jobs (rigid contact, dense coupled steps) are bit-identical on 1 and 2
+/// threads as well: the same fixture with `multibody-3d` cars, 2 radii x 3 speeds.
+#[test]
+fn multibody_tables_are_identical_for_1_and_2_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = fixture_text("sec41_small.toml")
+        .replace("model = \"moving-force\"", "model = \"multibody-3d\"")
+        .replace("step = 20.0", "step = 100.0");
+    let plan = plan_of_text("sec41_small_multibody.toml", &text, &[]);
+    assert_eq!(plan.jobs.len(), 6);
+    let mut dirs = Vec::new();
+    for threads in [1, 2] {
+        let out = tmp.path().join(format!("t{threads}"));
+        let s = run_lib(&plan, &out, threads, 2);
+        assert_eq!((s.jobs, s.computed, s.resumed, s.failed), (6, 6, 0, 0));
+        dirs.push(out);
+    }
+    let vehicles = table(&dirs[0].join("vehicles.parquet"));
+    assert_eq!(vehicles.num_rows(), 12, "one row per job and car");
+    assert!(f64s(&vehicles, "peak_car_accel_vertical_m_s2")
+        .iter()
+        .all(|&a| a.is_finite() && a > 0.0));
+    assert_same_outputs(&dirs[0], &dirs[1]);
+}
+
 /// `vbisweep run` killed with SIGKILL mid-sweep leaves only complete Parquet files (or *.tmp
 /// leftovers); `--resume` completes it to tables byte-identical to an uninterrupted run's.
 #[test]

@@ -390,6 +390,24 @@ impl BridgeModel {
         })
     }
 
+    /// The constraint rows of [`contact_rows_at`](Self::contact_rows_at) on element `e` as
+    /// cubic polynomials in ξ: `[row][p]` is the coefficient of ξᵖ, rows (y, z, φ) in nodal-frame
+    /// element DOFs. The rows are Hermite cubics (w, v) and linear (θ_x) in ξ, so
+    /// row(ξ) = Σ_p c_p ξᵖ exactly, and the derivatives along the element axis are
+    /// d/dx = (1/ℓ) d/dξ (see [`eval_row_poly`]).
+    pub fn contact_row_poly(&self, e: usize, wheel_radius: f64) -> [[Vec12; 4]; 3] {
+        let l = self.elements[e].length;
+        let at = |xi: f64| self.contact_rows_at(DeckPoint { element: e, xi }, wheel_radius);
+        let (r0, r1) = (at(0.0), at(1.0));
+        std::array::from_fn(|k| {
+            let c0 = r0[0][k];
+            let c1 = r0[1][k] * l;
+            let c2 = r0[2][k] * (0.5 * l * l);
+            let c3 = r1[0][k] - c0 - c1 - c2;
+            [c0, c1, c2, c3]
+        })
+    }
+
     /// Rows for the displacement of the girder axis itself: vertical and radial (no offsets).
     pub fn axis_rows_at(&self, p: DeckPoint) -> [Vec12; 2] {
         let el = &self.elements[p.element];
@@ -414,5 +432,54 @@ impl BridgeModel {
         (0..self.spec.spans)
             .map(|k| (k as f64 + 0.5) * self.spec.span_length)
             .collect()
+    }
+}
+
+/// A cubic c₀ + c₁ξ + c₂ξ² + c₃ξ³ of [`BridgeModel::contact_row_poly`] at ξ on an element of
+/// length `l`: its value and its first and second derivatives along the element axis
+/// (x = ξ ℓ).
+#[inline]
+pub fn eval_row_poly(c: [f64; 4], xi: f64, l: f64) -> [f64; 3] {
+    let [c0, c1, c2, c3] = c;
+    let v = ((c3 * xi + c2) * xi + c1) * xi + c0;
+    let d1 = ((3.0 * c3 * xi + 2.0 * c2) * xi + c1) / l;
+    let d2 = (6.0 * c3 * xi + 2.0 * c2) / (l * l);
+    [v, d1, d2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The polynomial form of the contact rows reproduces the rows and their derivatives on a
+    /// curved, eccentric deck.
+    #[test]
+    fn contact_row_polynomials_match_the_rows() {
+        let mut spec = BridgeSpec::paper_sec41();
+        spec.radius = Some(300.0);
+        spec.track_eccentricity = 0.4;
+        let model = BridgeModel::build(&spec).unwrap();
+        let r0 = 0.46;
+        for e in [0, 3, model.elements.len() - 1] {
+            let l = model.elements[e].length;
+            let poly = model.contact_row_poly(e, r0);
+            for xi in [0.0, 0.13, 0.5, 0.91, 1.0] {
+                let rows = model.contact_rows_at(DeckPoint { element: e, xi }, r0);
+                for (k, pk) in poly.iter().enumerate() {
+                    for j in 0..12 {
+                        let got = eval_row_poly(std::array::from_fn(|p| pk[p][j]), xi, l);
+                        for order in 0..3 {
+                            let want = rows[order][k][j];
+                            let scale = 1.0 + want.abs();
+                            assert!(
+                                (got[order] - want).abs() < 1e-12 * scale,
+                                "e {e} xi {xi} row {k} dof {j} order {order}: {} vs {want}",
+                                got[order]
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -25,7 +25,10 @@
 use super::newmark::Newmark;
 use super::prepared::PreparedBridge;
 use super::BridgeForm;
+use crate::bridge::assembly::eval_row_poly;
 use crate::error::{Error, Result};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, DVector};
 
 type M = DMatrix<f64>;
@@ -362,48 +365,6 @@ fn diag_add(y: &mut [f64], d: &[f64], x: &[f64]) {
     }
 }
 
-/// `out[m]` = nalgebra's 12-term `dot` of `row` with column m of the 12 × `out.len()`
-/// row-major table `t`, for every column: res = 0 + (A₀ + A₄); res += A₁ + A₅; res += A₂ + A₆;
-/// res += A₃ + A₇; res += p₈; …; res += p₁₁, with p_k = row_k t_km and A_k = 0 + p_k. Terms
-/// with row_k = 0 are left out: then A_k = +0, and neither A_k nor res is ever −0, so adding
-/// them changes no bit.
-#[inline]
-fn dot12_cols(row: &[f64; 12], t: &[f64], out: &mut [f64]) {
-    let nm = out.len();
-    let col = |k: usize| &t[k * nm..(k + 1) * nm];
-    out.iter_mut().for_each(|x| *x = 0.0);
-    for i in 0..4 {
-        let (a, b) = (row[i], row[i + 4]);
-        let (ca, cb) = (col(i), col(i + 4));
-        match (a != 0.0, b != 0.0) {
-            (true, true) => {
-                for ((o, &x), &y) in out.iter_mut().zip(ca).zip(cb) {
-                    *o += (0.0 + a * x) + (0.0 + b * y);
-                }
-            }
-            (true, false) => {
-                for (o, &x) in out.iter_mut().zip(ca) {
-                    *o += 0.0 + a * x;
-                }
-            }
-            (false, true) => {
-                for (o, &y) in out.iter_mut().zip(cb) {
-                    *o += 0.0 + b * y;
-                }
-            }
-            (false, false) => {}
-        }
-    }
-    for k in 8..12 {
-        let a = row[k];
-        if a != 0.0 {
-            for (o, &x) in out.iter_mut().zip(col(k)) {
-                *o += a * x;
-            }
-        }
-    }
-}
-
 /// Dense LU with partial pivoting, in place (row-major `n x n`), solving `A x = b` in place.
 fn lu_solve_in_place(n: usize, a: &mut [f64], b: &mut [f64]) -> bool {
     for k in 0..n {
@@ -666,20 +627,35 @@ impl VbiRun<'_> {
         for (i, &u) in mode_unit.iter().enumerate() {
             unit_modes[u].push(i);
         }
-        // Per element, the modes that do not vanish on it and their gathers as a 12 × n_e
-        // row-major table (the B rows of a wheelset on the element are dots with its columns;
-        // the other modes' entries stay zero).
-        let (elem_nz, elem_table): (Vec<Vec<usize>>, Vec<Vec<f64>>) = if modal {
-            (0..model.elements.len())
+        // Per element, the contact rows (y, z, φ) as cubics in ξ (nodal-frame element DOFs), the
+        // observation influences of the rows as cubics too, and in modal form the modes that do
+        // not vanish on the element with the rows' cubic coefficients in those modes,
+        // `[row][power][mode]` (the other modes' entries stay zero).
+        let n_el = model.elements.len();
+        let row_poly: Vec<[[crate::bridge::frame_element::Vec12; 4]; 3]> = (0..n_el)
+            .map(|e| model.contact_row_poly(e, car.r0))
+            .collect();
+        let infl_poly: Vec<[[f64; 4]; 3]> = (0..n_el * n_obs * 2)
+            .map(|i| {
+                let e = i / (2 * n_obs);
+                let x = &b.elem_infl[i];
+                std::array::from_fn(|k| std::array::from_fn(|p| row_poly[e][k][p].dot(x)))
+            })
+            .collect();
+        let (elem_nz, elem_poly): (Vec<Vec<usize>>, Vec<Vec<f64>>) = if modal {
+            (0..n_el)
                 .map(|e| {
                     let g = &b.elem_modes[e * n_modes..(e + 1) * n_modes];
                     let list: Vec<usize> = (0..n_modes)
                         .filter(|&m| g[m].iter().any(|x| *x != 0.0))
                         .collect();
-                    let mut table = vec![0.0; 12 * list.len()];
-                    for (j, &m) in list.iter().enumerate() {
-                        for k in 0..12 {
-                            table[k * list.len() + j] = g[m][k];
+                    let len = list.len();
+                    let mut table = vec![0.0; 12 * len];
+                    for k in 0..3 {
+                        for p in 0..4 {
+                            for (j, &m) in list.iter().enumerate() {
+                                table[(k * 4 + p) * len + j] = row_poly[e][k][p].dot(&g[m]);
+                            }
                         }
                     }
                     (list, table)
@@ -688,7 +664,7 @@ impl VbiRun<'_> {
         } else {
             (Vec::new(), Vec::new())
         };
-        let mut dots_buf = vec![0.0; n_modes];
+        let mut rows_buf = vec![[0.0; 3]; n_modes];
         let mut active_all: Vec<usize> = Vec::with_capacity(n);
         let mut is_active = vec![false; n];
         let mut ared = vec![0.0; n * n];
@@ -813,9 +789,9 @@ impl VbiRun<'_> {
                     wk.wheel_on[w] = true;
                     wk.on = true;
                     wk.rows_on.extend(3 * w..3 * w + 3);
-                    let rows = model.contact_rows_at(p, car.r0);
                     let e = p.element;
                     let el = &model.elements[e];
+                    let (xi, l) = (p.xi, el.length);
                     wk.wheel_unit[w] = model.nodes[el.nodes[0]].unit;
                     if wk.was_on[w] && !(modal && elem_nz[e].len() == n) {
                         clear(&mut wk.b);
@@ -833,28 +809,39 @@ impl VbiRun<'_> {
                             }
                         }
                     }
-                    for (order, bm) in wk.b.iter_mut().enumerate() {
-                        for k in 0..3 {
-                            let row = &rows[order][k];
-                            let dst = &mut bm[(3 * w + k) * n..(3 * w + k + 1) * n];
-                            if modal {
-                                // Modes that vanish on the element keep their zero entries.
-                                let (list, table) = (&elem_nz[e], &elem_table[e]);
-                                let row: [f64; 12] = std::array::from_fn(|j| row[j]);
-                                if list.len() == n {
-                                    dot12_cols(&row, table, dst);
-                                } else {
-                                    let out = &mut dots_buf[..list.len()];
-                                    dot12_cols(&row, table, out);
-                                    for (&mode, &x) in list.iter().zip(out.iter()) {
-                                        dst[mode] = x;
-                                    }
+                    let [bm0, bm1, bm2] = &mut wk.b;
+                    for k in 0..3 {
+                        let at = (3 * w + k) * n..(3 * w + k + 1) * n;
+                        let (d0, d1, d2) =
+                            (&mut bm0[at.clone()], &mut bm1[at.clone()], &mut bm2[at]);
+                        if modal {
+                            // B, B′, B″ of the row in the modes that do not vanish on the element.
+                            let (list, poly) = (&elem_nz[e], &elem_poly[e]);
+                            let len = list.len();
+                            let c = |p: usize| &poly[(k * 4 + p) * len..(k * 4 + p + 1) * len];
+                            let (c0, c1, c2, c3) = (c(0), c(1), c(2), c(3));
+                            let out = &mut rows_buf[..len];
+                            for j in 0..len {
+                                out[j] = eval_row_poly([c0[j], c1[j], c2[j], c3[j]], xi, l);
+                            }
+                            if len == n {
+                                for (j, r) in out.iter().enumerate() {
+                                    (d0[j], d1[j], d2[j]) = (r[0], r[1], r[2]);
                                 }
                             } else {
-                                for (slot, i) in el.dofs.iter().enumerate() {
-                                    if let Some(i) = i {
-                                        dst[*i] += row[slot];
-                                    }
+                                for (&mode, r) in list.iter().zip(out.iter()) {
+                                    (d0[mode], d1[mode], d2[mode]) = (r[0], r[1], r[2]);
+                                }
+                            }
+                        } else {
+                            let pk = &row_poly[e][k];
+                            for (slot, i) in el.dofs.iter().enumerate() {
+                                if let Some(i) = i {
+                                    let r =
+                                        eval_row_poly(std::array::from_fn(|p| pk[p][slot]), xi, l);
+                                    d0[*i] += r[0];
+                                    d1[*i] += r[1];
+                                    d2[*i] += r[2];
                                 }
                             }
                         }
@@ -862,9 +849,9 @@ impl VbiRun<'_> {
                     for o in 0..n_obs {
                         let mut dots = [[0.0; 3]; 2];
                         for (qq, dq) in dots.iter_mut().enumerate() {
-                            let x = &b.elem_infl[(e * n_obs + o) * 2 + qq];
+                            let cf = &infl_poly[(e * n_obs + o) * 2 + qq];
                             for k in 0..3 {
-                                dq[k] = rows[0][k].dot(x);
+                                dq[k] = eval_row_poly(cf[k], xi, l)[0];
                             }
                         }
                         infl_v[(c * nw + w) * n_obs + o] = dots;
@@ -960,6 +947,25 @@ impl VbiRun<'_> {
                 let tact = &mut wk.tact[..nc * na];
                 let tcol = &mut wk.tcol[..nc];
                 match (&car.s2_diag, &car.s01_12) {
+                    // All coordinates active (modal form): T = S₀B₀ + S₁B₁ as two products
+                    // (B rows off the deck are zero), then the diagonal S₂B₂.
+                    (Some(d), _) if na == n && modal => {
+                        let mut tm = MatMut::from_row_major_slice_mut(&mut tact[..], nc, n);
+                        for (o, (sm, beta)) in [(&car.s0, Accum::Replace), (&car.s1, Accum::Add)]
+                            .into_iter()
+                            .enumerate()
+                        {
+                            let sf = MatRef::from_column_major_slice(sm.as_slice(), nc, nc);
+                            let bo = MatRef::from_row_major_slice(&bsrc[o][..nc * n], nc, n);
+                            matmul(tm.as_mut(), beta, sf, bo, 1.0, Par::Seq);
+                        }
+                        for &r in &wk.rows_on {
+                            let b2 = &bsrc[2][r * n..(r + 1) * n];
+                            for (tv, &bv) in tact[r * n..(r + 1) * n].iter_mut().zip(b2) {
+                                *tv += d[r] * bv;
+                            }
+                        }
+                    }
                     // The multibody car: four wheelsets, fixed-size columns.
                     (Some(d), Some(s01)) => {
                         for a in 0..na {
@@ -989,6 +995,22 @@ impl VbiRun<'_> {
                     }
                 }
                 let acc = &mut wk.acc[..na];
+                if na == n && modal {
+                    // A += B₀ᵀ T over all coordinates (B₀ rows off the deck are zero), and
+                    // rhs −= B₀ᵀ y_c.
+                    let b0 = MatRef::from_row_major_slice(&bsrc[0][..nc * n], nc, n);
+                    let tm = MatRef::from_row_major_slice(&*tact, nc, n);
+                    let am = MatMut::from_row_major_slice_mut(&mut amat[..], n, n);
+                    matmul(am, Accum::Add, b0.transpose(), tm, 1.0, Par::Seq);
+                    for (i, rh) in rhs.iter_mut().enumerate() {
+                        let mut acc_r = 0.0;
+                        for &r in &wk.rows_on {
+                            acc_r += bsrc[0][r * n + i] * wk.yc[r];
+                        }
+                        *rh -= acc_r;
+                    }
+                    continue;
+                }
                 for (ia, &i) in wk.active.iter().enumerate() {
                     acc.iter_mut().for_each(|x| *x = 0.0);
                     for &r in &wk.rows_on {
