@@ -1161,3 +1161,70 @@ fn constraint_check_holds_across_multi_unit_joints() {
     assert!(out.constraint_drift_m.is_finite());
     assert!(out.constraint_drift_m < 1e-6, "{}", out.constraint_drift_m);
 }
+
+/// The rigid contact on the curved deck (Sec. 4.1 bridge at R = 1000 m, track eccentricity
+/// 0.3 m, one multibody car at 314 km/h, modal form). At every step the wheelset DOFs the car
+/// sees equal the rail positions recomputed here from the bridge state alone (rows of the mesh
+/// through `contact_rows_at` and the mode shapes, not the engine's row tables) to 1e-9 m, at
+/// position and velocity level. The independent check of the acceleration-level constraint
+/// (q_c integrated from q̈_c, with the velocity jumps at the nodes of the chord mesh added at
+/// their crossing times) converges at second order in Δt.
+#[test]
+fn contact_constraint_holds_at_every_step_on_the_curved_deck() {
+    let p = params("ice-trailer");
+    let mut spec = BridgeSpec::paper_sec41();
+    spec.radius = Some(1000.0);
+    spec.track_eccentricity = 0.3;
+    let pb = PreparedBridge::new(&spec, &[16.0], 30.0).unwrap();
+    let v = kmh_to_ms(314.0);
+    let mut drifts = Vec::new();
+    for dt in [1e-3, 5e-4, 2.5e-4] {
+        let nm = Newmark::average_acceleration(dt).unwrap();
+        let car = multibody_car(&p, v, spec.radius, &nm).unwrap();
+        let front = car.wheel_x[0];
+        let (mut worst_q, mut worst_v, mut scale, mut checked) = (0.0_f64, 0.0_f64, 0.0_f64, 0);
+        let mut probe = |s: &StepProbe<'_>| {
+            if !s.wheel_on.iter().any(|&on| on) {
+                return;
+            }
+            let s_w: Vec<f64> = car.wheel_x.iter().map(|x| v * s.t + x - front).collect();
+            let [b0, b1, _] = modal_rows(&pb, &s_w, p.r_0);
+            let z = DVector::from_column_slice(s.z);
+            let zd = DVector::from_column_slice(s.zd);
+            let qc = &b0 * &z;
+            let qcd = &b0 * &zd + &b1 * &z * v;
+            for w in 0..4 {
+                for k in 0..3 {
+                    let i = 3 * w + k;
+                    // y and z in m; the roll φ as the rail-level displacement b φ.
+                    let lever = if k == 2 { p.b } else { 1.0 };
+                    worst_q = worst_q.max(lever * (qc[i] - s.qc[i]).abs());
+                    worst_v = worst_v.max(lever * (qcd[i] - s.qcd[i]).abs());
+                    scale = scale.max(lever * qc[i].abs());
+                }
+            }
+            checked += 1;
+        };
+        let out = run(&pb, BridgeForm::Modal, &car, vec![0.0], v, nm, 0.0, false)
+            .run_probed(Some(&mut probe))
+            .unwrap();
+        eprintln!(
+            "dt = {dt:e} s: {checked} steps on the deck, position residual {worst_q:.2e} m \
+             (response up to {scale:.2e} m), velocity residual {worst_v:.2e} m/s, \
+             acceleration-level drift {:.3e} m",
+            out.constraint_drift
+        );
+        assert!(checked > 100);
+        assert!(scale > 1e-4, "the wheels ride a deflecting deck");
+        assert!(worst_q < 1e-9, "position residual {worst_q:e} m");
+        assert!(worst_v < 1e-9, "velocity residual {worst_v:e} m/s");
+        drifts.push(out.constraint_drift);
+    }
+    let orders: Vec<f64> = drifts.windows(2).map(|d| (d[0] / d[1]).log2()).collect();
+    eprintln!("drift {drifts:?} m, orders {orders:?}");
+    assert!(
+        orders.iter().all(|&o| o > 1.7),
+        "drift {drifts:?}: orders {orders:?}, expected second order"
+    );
+    assert!(drifts[2] < 1e-8, "drift {:e} m at dt = 0.25 ms", drifts[2]);
+}

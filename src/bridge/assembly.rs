@@ -354,6 +354,15 @@ impl BridgeModel {
 
     /// Interpolation rows, in nodal-frame element DOFs, for the vertical displacement at the
     /// track centre (offset `e`), the lateral displacement at rail-head height and the twist.
+    ///
+    /// The track is interpolated from the nodal-frame DOFs themselves (each node's frame is
+    /// tangent to the curve there), not from their components on the element's chord: on a
+    /// curved chord mesh the chord components of a nodal rotation differ between the two
+    /// elements at a node (by the chord angle times the rotation), so a chord-frame twist, and
+    /// with it the rails' lateral and vertical positions at their offsets, would step at every
+    /// node. Interpolated in the nodal frames the rails are continuous, and the vertical and
+    /// lateral displacements are C¹ along the deck (only the linear twist has slope jumps at
+    /// the nodes). On a straight deck the two frames coincide.
     pub fn rows_at(&self, p: DeckPoint) -> [Vec12; 3] {
         let el = &self.elements[p.element];
         let r = point_rows(
@@ -362,17 +371,14 @@ impl BridgeModel {
             self.spec.track_eccentricity,
             self.spec.rail_height,
         );
-        [
-            el.to_nodal(&r.vertical),
-            el.to_nodal(&r.lateral),
-            el.to_nodal(&r.twist),
-        ]
+        [r.vertical, r.lateral, r.twist]
     }
 
     /// The constraint rows of a wheelset at `p` — the lateral displacement of the wheelset
     /// centre, which sits `wheel_radius` above the rail head (v − (h_r + r₀) θ_x), the vertical
     /// displacement at the track centre (w + e θ_x) and the twist θ_x: the wheelset's (y, z, φ) —
-    /// and their first and second derivatives along the deck: `[order][row]`.
+    /// and their first and second derivatives along the deck: `[order][row]`, interpolated from
+    /// the nodal-frame DOFs like [`rows_at`](Self::rows_at), so that the rails are continuous.
     pub fn contact_rows_at(&self, p: DeckPoint, wheel_radius: f64) -> [[Vec12; 3]; 3] {
         let el = &self.elements[p.element];
         let r = point_rows_derivatives(
@@ -381,13 +387,7 @@ impl BridgeModel {
             self.spec.track_eccentricity,
             self.spec.rail_height + wheel_radius,
         );
-        r.map(|o| {
-            [
-                el.to_nodal(&o.lateral),
-                el.to_nodal(&o.vertical),
-                el.to_nodal(&o.twist),
-            ]
-        })
+        r.map(|o| [o.lateral, o.vertical, o.twist])
     }
 
     /// The constraint rows of [`contact_rows_at`](Self::contact_rows_at) on element `e` as
@@ -450,6 +450,77 @@ pub fn eval_row_poly(c: [f64; 4], xi: f64, l: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// On a curved, eccentric deck the rails are continuous across the nodes (every row at
+    /// ξ = 1 of one element equals the row at ξ = 0 of the next, for any nodal displacement
+    /// field), and the vertical and lateral displacements of the girder axis have continuous
+    /// slopes there.
+    #[test]
+    fn rails_are_continuous_across_nodes_on_a_curved_deck() {
+        let mut spec = BridgeSpec::paper_sec41();
+        spec.radius = Some(300.0);
+        spec.track_eccentricity = 0.4;
+        let model = BridgeModel::build(&spec).unwrap();
+        let mut seed = 12345_u64;
+        let d: Vec<f64> = (0..model.n_free)
+            .map(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            })
+            .collect();
+        let axis = {
+            let mut s = spec.clone();
+            s.track_eccentricity = 0.0;
+            s.rail_height = 0.0;
+            BridgeModel::build(&s).unwrap()
+        };
+        for e in 0..model.elements.len() - 1 {
+            let (a, b) = (&model.elements[e], &model.elements[e + 1]);
+            let (da, db) = (a.gather(&d), b.gather(&d));
+            let ra = model.contact_rows_at(
+                DeckPoint {
+                    element: e,
+                    xi: 1.0,
+                },
+                0.46,
+            );
+            let rb = model.contact_rows_at(
+                DeckPoint {
+                    element: e + 1,
+                    xi: 0.0,
+                },
+                0.46,
+            );
+            for k in 0..3 {
+                let (x, y) = (ra[0][k].dot(&da), rb[0][k].dot(&db));
+                assert!((x - y).abs() < 1e-12, "node {}: row {k}: {x} vs {y}", e + 1);
+            }
+            let sa = axis.contact_rows_at(
+                DeckPoint {
+                    element: e,
+                    xi: 1.0,
+                },
+                0.0,
+            );
+            let sb = axis.contact_rows_at(
+                DeckPoint {
+                    element: e + 1,
+                    xi: 0.0,
+                },
+                0.0,
+            );
+            for k in 0..2 {
+                let (x, y) = (sa[1][k].dot(&da), sb[1][k].dot(&db));
+                assert!(
+                    (x - y).abs() < 1e-12,
+                    "node {}: slope {k}: {x} vs {y}",
+                    e + 1
+                );
+            }
+        }
+    }
 
     /// The polynomial form of the contact rows reproduces the rows and their derivatives on a
     /// curved, eccentric deck.

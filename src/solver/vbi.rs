@@ -435,12 +435,13 @@ pub struct VbiOutcome {
     pub points: Vec<super::ObsResult>,
     /// Records per car.
     pub cars: Vec<CarRecord>,
-    /// Largest difference, m, between the wheelset vertical displacement q_c = B z and the same
-    /// DOF integrated independently from q̈_c = B z̈ + 2v B′ ż + v² B″ z: a check of the
-    /// moving-contact terms of Eq. (13), O(Δt²). (The position-level constraint itself holds
-    /// exactly by elimination. The vertical row is C¹ along the deck for e = 0; with a track
-    /// eccentricity the twist term adds slope jumps at the nodes and the check reads them too.
-    /// The integration restarts at each joint of a multi-unit deck, where the rail slope jumps.)
+    /// Largest difference, m, between the wheelset DOFs q_c = B z and the same DOFs integrated
+    /// independently from q̈_c = B z̈ + 2v B′ ż + v² B″ z, over the lateral and vertical rows and
+    /// the roll row as b φ: a check of the moving-contact terms of Eq. (13), O(Δt²). (The
+    /// position-level constraint itself holds exactly by elimination.) The velocity jumps where
+    /// a wheelset crosses a node (linear twist; nodal rotations projected on the axes of the
+    /// chords of a curved mesh) are added at their crossing times; the integration restarts
+    /// at each joint of a multi-unit deck, where the units rotate independently.
     pub constraint_drift: f64,
     /// Number of steps.
     pub steps: usize,
@@ -508,6 +509,11 @@ struct CarWork {
     /// Structural unit under each wheelset this step and the step before.
     wheel_unit: Vec<usize>,
     was_unit: Vec<usize>,
+    /// Element under each wheelset this step and the step before, and the wheelset's arc
+    /// position, m.
+    wheel_elem: Vec<usize>,
+    was_elem: Vec<usize>,
+    wheel_s: Vec<f64>,
     qc_int: Vec<[f64; 3]>,
     /// Constrained rows (3 per wheelset) on the deck this step.
     rows_on: Vec<usize>,
@@ -709,6 +715,9 @@ impl VbiRun<'_> {
                 was_on: vec![false; nw],
                 wheel_unit: vec![0; nw],
                 was_unit: vec![0; nw],
+                wheel_elem: vec![0; nw],
+                was_elem: vec![0; nw],
+                wheel_s: vec![0.0; nw],
                 qc_int: vec![[0.0; 3]; nc],
                 rows_on: Vec::with_capacity(nc),
                 ever_on: false,
@@ -793,6 +802,8 @@ impl VbiRun<'_> {
                     let el = &model.elements[e];
                     let (xi, l) = (p.xi, el.length);
                     wk.wheel_unit[w] = model.nodes[el.nodes[0]].unit;
+                    wk.wheel_elem[w] = e;
+                    wk.wheel_s[w] = s;
                     if wk.was_on[w] && !(modal && elem_nz[e].len() == n) {
                         clear(&mut wk.b);
                     }
@@ -1123,34 +1134,54 @@ impl VbiRun<'_> {
                 }
                 // Constraint check: integrate q_c independently from q̈_c.
                 for w in 0..nw {
+                    // Restart on entering the deck and at each joint of a multi-unit deck,
+                    // where the units rotate independently at their supports.
+                    let restart =
+                        wk.wheel_on[w] && (!wk.was_on[w] || wk.wheel_unit[w] != wk.was_unit[w]);
+                    // Crossing a node inside a unit: the rows are C¹ in the vertical bending
+                    // DOFs but the twist is linear by element, and on a curved (chord) mesh the
+                    // nodal rotations project differently on the two elements' axes, so the
+                    // rail slope — and q̇_c = B ż + v B′ z — jumps at the node, at a time t*
+                    // known from the wheelset's arc position. No acceleration integrates a
+                    // velocity jump: it is taken from the two sides (Δv = q̇_c − the integrated
+                    // velocity) and its displacement Δv (t − t*) added.
+                    let crossed = wk.wheel_on[w] && !restart && wk.wheel_elem[w] != wk.was_elem[w];
+                    let tau = if crossed {
+                        let e = wk.wheel_elem[w].max(wk.was_elem[w]);
+                        let s_node = e as f64 * model.element_arc;
+                        ((wk.wheel_s[w] - s_node) / v).clamp(0.0, nm.dt)
+                    } else {
+                        0.0
+                    };
                     for k in 0..3 {
                         let r = 3 * w + k;
                         let st = &mut wk.qc_int[r];
-                        // Restart on entering the deck and at each joint of a multi-unit deck,
-                        // where the rail slope (and so q̇_c) jumps: the units rotate
-                        // independently at their supports.
-                        if wk.wheel_on[w] && (!wk.was_on[w] || wk.wheel_unit[w] != wk.was_unit[w]) {
+                        if restart {
                             *st = [wk.qc[r], wk.qcd[r], wk.qcdd[r]];
                         } else if wk.wheel_on[w] {
                             let [u0, v0, a0] = *st;
                             let a1 = wk.qcdd[r];
-                            let u1 = u0
+                            let mut u1 = u0
                                 + nm.dt * v0
                                 + nm.dt * nm.dt * ((0.5 - nm.beta) * a0 + nm.beta * a1);
-                            let v1 = v0 + nm.dt * ((1.0 - nm.gamma) * a0 + nm.gamma * a1);
-                            *st = [u1, v1, a1];
-                            // Vertical row only: with linear torsion interpolation the twist
-                            // and the lateral row (v − (h_r + r₀) θ_x) have slope jumps at the
-                            // nodes, i.e. velocity jumps that no acceleration integrates.
-                            if k == 1 {
-                                max_resid = max_resid.max((u1 - wk.qc[r]).abs());
+                            let mut v1 = v0 + nm.dt * ((1.0 - nm.gamma) * a0 + nm.gamma * a1);
+                            if crossed {
+                                let jump = wk.qcd[r] - v1;
+                                u1 += jump * tau;
+                                v1 = wk.qcd[r];
                             }
+                            *st = [u1, v1, a1];
+                            // Lateral and vertical rows in m, the roll row as the rail-level
+                            // displacement b φ.
+                            let scale = if k == 2 { car.b } else { 1.0 };
+                            max_resid = max_resid.max(scale * (u1 - wk.qc[r]).abs());
                         } else {
                             *st = [0.0; 3];
                         }
                     }
                     wk.was_on[w] = wk.wheel_on[w];
                     wk.was_unit[w] = wk.wheel_unit[w];
+                    wk.was_elem[w] = wk.wheel_elem[w];
                 }
                 match (&rest_state, wk.waiting) {
                     (Some((uf, ufd, ufdd, rc)), true) => {
