@@ -11,7 +11,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 use vbisweep::output::{read_table, ColumnData, Table};
 use vbisweep::scenario::Doc;
-use vbisweep::sweep::{run, Plan, Progress, RunOptions, RunSummary, SweepSpec};
+use vbisweep::sweep::{holds_other_sweep, run, Plan, Progress, RunOptions, RunSummary, SweepSpec};
 
 struct Quiet;
 
@@ -253,6 +253,41 @@ fn multibody_tables_are_identical_for_1_and_2_threads() {
         .iter()
         .all(|&a| a.is_finite() && a > 0.0));
     assert_same_outputs(&dirs[0], &dirs[1]);
+}
+
+/// A plan that gains a constant axis keeps its job ids, but its tables gain a column: resuming
+/// the old outputs with it is refused (the stored sweep specification differs; part files of an
+/// interrupted run are checked the same way), and `holds_other_sweep` says so.
+#[test]
+fn resume_refuses_outputs_of_a_different_specification() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = plan_of("sec41_small.toml");
+    let out = tmp.path().join("out");
+    run_lib(&plan, &out, 2, 5);
+    let more = plan_of_text(
+        "sec41_small.toml",
+        &fixture_text("sec41_small.toml"),
+        &["bridge.damping_ratio=0.02"],
+    );
+    let ids = |p: &Plan| p.jobs.iter().map(|j| j.id.clone()).collect::<Vec<_>>();
+    assert_eq!(ids(&more), ids(&plan), "same jobs, one more column");
+    assert!(!holds_other_sweep(&plan, &out));
+    assert!(holds_other_sweep(&more, &out));
+    let opts = RunOptions {
+        out: out.clone(),
+        threads: 1,
+        resume: true,
+        shard: None,
+        chunk: 5,
+    };
+    let err = run(&more, &opts, &Quiet).unwrap_err().to_string();
+    assert!(
+        err.contains("jobs.parquet") && err.contains("different sweep specification"),
+        "{err}"
+    );
+    // The same sweep resumes as a no-op.
+    let s = run(&plan, &opts, &Quiet).unwrap();
+    assert_eq!((s.computed, s.resumed), (0, 22));
 }
 
 /// `vbisweep run` killed with SIGKILL mid-sweep leaves only complete Parquet files (or *.tmp
@@ -917,4 +952,23 @@ fn selected_jobs_write_time_histories() {
             assert_eq!(peak.to_bits(), peaks[job].to_bits(), "peak of job {job}");
         }
     }
+}
+
+/// Output into a closed pipe (`vbisweep modes FILE | head -1` where head has gone): the
+/// command ends quietly with status 0, without a panic message.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    let mut child = bin()
+        .args(["modes", "--json"])
+        .arg(fixture("sec41_base.toml"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the reading end before the command writes anything.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
 }

@@ -14,6 +14,29 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
+/// Standard output for the commands: like `print!`/`println!`, but a closed pipe (`vbisweep …
+/// | head`) ends the process quietly with status 0 instead of a panic, and another write error
+/// is reported once with status 2.
+pub(crate) fn write_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    if let Err(e) = std::io::stdout().lock().write_fmt(args) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(2);
+    }
+}
+
+macro_rules! out {
+    ($($t:tt)*) => { $crate::cli::write_stdout(format_args!($($t)*)) };
+}
+
+macro_rules! outln {
+    () => { $crate::cli::write_stdout(format_args!("\n")) };
+    ($($t:tt)*) => { $crate::cli::write_stdout(format_args!("{}\n", format_args!($($t)*))) };
+}
+
 /// vbisweep: vehicle-bridge interaction sweeps for high-speed trains on curved bridges.
 #[derive(Debug, Parser)]
 #[command(name = "vbisweep", version, about)]
@@ -210,7 +233,7 @@ pub fn run(cli: Cli) -> Result<i32> {
             let out = out.unwrap_or_else(|| dirs[0].clone());
             let written = crate::sweep::merge(&dirs, &out)?;
             for w in written {
-                println!("wrote {}", w.display());
+                outln!("wrote {}", w.display());
             }
             Ok(0)
         }
@@ -305,9 +328,9 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
             "bridge_modes": rows,
             "vehicle_modes": vehicle_rows,
         });
-        println!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&out).unwrap_or_default());
     } else {
-        println!(
+        outln!(
             "{}: {:?} bridge, {} span(s) of {} m, {} DOFs",
             doc.file(),
             spec.layout,
@@ -315,16 +338,17 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
             spec.span_length,
             model.n_free
         );
-        print!("{:>4} {:>10}  {:<12}", "mode", "f (Hz)", "kind");
+        out!("{:>4} {:>10}  {:<12}", "mode", "f (Hz)", "kind");
         if car_length.is_some() {
-            print!(
+            out!(
                 "  {:>24}  {:>24}",
-                "v_res i=1,2,3 (km/h)", "v_can i=2,3,4 (km/h)"
+                "v_res i=1,2,3 (km/h)",
+                "v_can i=2,3,4 (km/h)"
             );
         }
-        println!();
+        outln!();
         for (i, m) in ms.iter().enumerate() {
-            print!(
+            out!(
                 "{:>4} {:>10.4}  {:<12}",
                 i + 1,
                 m.frequency_hz,
@@ -334,20 +358,25 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
                 let (res, can) = critical_speeds(m.frequency_hz, d, span);
                 let res: Vec<String> = res.iter().map(|v| format!("{v:.1}")).collect();
                 let can: Vec<String> = can.iter().map(|v| format!("{v:.1}")).collect();
-                print!("  {:>24}  {:>24}", res.join(" "), can.join(" "));
+                out!("  {:>24}  {:>24}", res.join(" "), can.join(" "));
             }
-            println!();
+            outln!();
         }
     }
     if !json && !vmodes.is_empty() {
-        println!(
+        outln!(
             "vehicle modes on rigid track ({}), Eq. (19) speeds for L = {} m:",
             vehicle.as_ref().map_or("", |p| p.name.as_str()),
             spec.span_length
         );
-        println!(
+        outln!(
             "{:>4} {:>10}  {:<16} {:<14} {:>6}  {:>24}",
-            "mode", "f (Hz)", "kind", "dominant DOF", "zeta", "v_res i=1,2,3 (km/h)"
+            "mode",
+            "f (Hz)",
+            "kind",
+            "dominant DOF",
+            "zeta",
+            "v_res i=1,2,3 (km/h)"
         );
         for (i, m) in vmodes.iter().enumerate() {
             let v: Vec<String> = (1..=3)
@@ -357,7 +386,7 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
                 })
                 .map(|x| format!("{x:.1}"))
                 .collect();
-            println!(
+            outln!(
                 "{:>4} {:>10.4}  {:<16} {:<14} {:>6.3}  {:>24}",
                 i + 1,
                 m.frequency_hz,
@@ -395,9 +424,9 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
     }
     if json {
         let v = serde_json::json!({ "file": doc.file(), "scenario": sc, "result": out });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
-        println!(
+        outln!(
             "{}: {:.1} km/h, S^B vertical {:.4} (f = {:.4} Hz), lateral {:.4} (f = {:.4} Hz), {} steps",
             doc.file(),
             out.speed_kmh,
@@ -407,7 +436,7 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
             out.f_lateral_hz,
             out.steps
         );
-        println!(
+        outln!(
             "{:>4} {:>8} {:>12} {:>12} {:>8} {:>12} {:>12} {:>8} {:>10} {:>12} {:>12}",
             "span",
             "s (m)",
@@ -422,7 +451,7 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
             "v_res (m)"
         );
         for p in &out.points {
-            println!(
+            outln!(
                 "{:>4} {:>8.2} {:>12.4e} {:>12.4e} {:>8.4} {:>12.4e} {:>12.4e} {:>8.4} {:>10.4} {:>12.4e} {:>12.4e}",
                 p.span,
                 p.s_m,
@@ -438,7 +467,7 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
             );
         }
         if !out.cars.is_empty() {
-            println!(
+            outln!(
                 "{:>4} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8} {:>7} {:>7}",
                 "car",
                 "a_y m/s2",
@@ -453,7 +482,7 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
                 "W_y"
             );
             for c in &out.cars {
-                println!(
+                outln!(
                     "{:>4} {:>10.4} {:>10.4} {:>10.5} {:>10.5} {:>10.5} {:>8.1} {:>8.1} {:>8.4} {:>7.3} {:>7.3}",
                     c.car,
                     c.peak_car_accel_lateral_m_s2,
@@ -469,7 +498,7 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
                 );
             }
         }
-        println!(
+        outln!(
             "peak deck acceleration {:.3} m/s2 against the EN 1990 limit {} m/s2: {}",
             out.peak_deck_accel_m_s2,
             out.deck_accel_limit_m_s2,
@@ -561,7 +590,7 @@ fn cmd_run(
         chunk,
     };
     let summary = crate::sweep::run(&plan, &opts, &Bar(bar))?;
-    println!(
+    outln!(
         "{} jobs ({} computed, {} resumed), {} failed, {:.2} s; tables in {}",
         summary.jobs,
         summary.computed,
@@ -577,13 +606,13 @@ fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
     let plan = sa.plan()?;
     let n = plan.jobs.len();
     let invalid = plan.jobs.iter().filter(|j| j.error.is_some()).count();
-    println!(
+    outln!(
         "{}: {n} jobs, {} distinct bridges, {invalid} invalid combinations",
         sa.scenario.file.display(),
         plan.groups.len()
     );
     for (a, axis) in plan.spec.axes.iter().enumerate() {
-        println!(
+        outln!(
             "  axis {}: {} ({} values)",
             a + 1,
             axis.keys.join(" + "),
@@ -602,7 +631,7 @@ fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
     if !times.is_empty() {
         let mean = times.iter().sum::<f64>() / times.len() as f64;
         let threads = rayon::current_num_threads().max(1);
-        println!(
+        outln!(
             "estimate: {:.2} ms per job from {} sample(s); {:.1} s on {} thread(s)",
             mean * 1e3,
             times.len(),
@@ -644,9 +673,9 @@ fn cmd_report(
         }),
     };
     let r = crate::report::run(&opts)?;
-    print!("{}", r.text_table());
+    out!("{}", r.text_table());
     let failed = r.failures();
-    println!(
+    outln!(
         "{} checks, {} failed; {:.1} s{}",
         r.checks.len(),
         failed.len(),

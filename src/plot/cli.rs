@@ -99,11 +99,11 @@ pub fn run(args: &PlotArgs) -> Result<i32> {
         );
     }
     let points: usize = summary.series.iter().map(|s| s.points).sum();
-    println!(
-        "wrote {}: {} line(s), {points} point(s) from {}",
+    crate::cli::write_stdout(format_args!(
+        "wrote {}: {} line(s), {points} point(s) from {}\n",
         summary.output.display(),
         summary.series.len(),
         summary.source
-    );
+    ));
     Ok(0)
 }

@@ -284,7 +284,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
             let jobs = &plan.jobs[c * chunk..((c + 1) * chunk).min(n_jobs)];
             let jp = parts.join(format!("jobs-{c:06}.parquet"));
             if opts.resume && jp.exists() {
-                let (t, _) = read_table(&jp)?;
+                let (t, pmd) = read_table(&jp)?;
                 let ids_match = match t.column("job_id") {
                     Some(ColumnData::Str(ids)) => {
                         ids.len() == jobs.len() && ids.iter().zip(jobs).all(|(a, j)| *a == j.id)
@@ -297,6 +297,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
                         "holds jobs of a different sweep; use a new --out",
                     ));
                 }
+                check_same_spec(&jp, &pmd, plan)?;
                 resumed += jobs.len();
             } else {
                 todo.push(c);
@@ -304,7 +305,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         }
     } else {
         // A finished run: resuming is a no-op, but only for this very sweep (or shard).
-        let (t, _) = read_table(&final_jobs)?;
+        let (t, fmd) = read_table(&final_jobs)?;
         let expected = chunks
             .clone()
             .flat_map(|c| &plan.jobs[c * chunk..((c + 1) * chunk).min(n_jobs)]);
@@ -325,6 +326,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
                 ),
             ));
         }
+        check_same_spec(&final_jobs, &fmd, plan)?;
         resumed = shard_jobs;
     }
 
@@ -458,6 +460,46 @@ fn out_dir_error(dir: &Path, e: &std::io::Error) -> Error {
         dir.display(),
         format!("a directory that can be created and written ({e})"),
     )
+}
+
+/// A resumed table must come from the same sweep specification (base scenario and axes, as
+/// stored in `vbisweep.spec`), not only the same job ids: a plan that gains a constant axis, say,
+/// keeps its job ids but its tables gain a column.
+fn check_same_spec(path: &Path, md: &[(String, String)], plan: &Plan) -> Result<()> {
+    let stored = md
+        .iter()
+        .find(|(k, _)| k == "vbisweep.spec")
+        .map(|(_, v)| v);
+    if stored != Some(&plan.spec_json()) {
+        return Err(Error::output(
+            path,
+            "holds jobs of a different sweep specification (its base scenario or axes differ \
+             from this sweep's, as stored in vbisweep.spec); use a new --out",
+        ));
+    }
+    Ok(())
+}
+
+/// Whether `out` holds tables or part files of a sweep other than `plan` (a different
+/// specification), which [`run`] with `resume` would refuse.
+pub fn holds_other_sweep(plan: &Plan, out: &Path) -> bool {
+    let spec = plan.spec_json();
+    let differs = |p: &Path| match read_table(p) {
+        Ok((_, md)) => md
+            .iter()
+            .find(|(k, _)| k == "vbisweep.spec")
+            .is_none_or(|(_, v)| *v != spec),
+        Err(_) => false,
+    };
+    let mut files = vec![out.join("jobs.parquet")];
+    if let Ok(rd) = std::fs::read_dir(out.join("parts")) {
+        files.extend(rd.flatten().map(|e| e.path()).filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("jobs-") && n.ends_with(".parquet"))
+        }));
+    }
+    files.iter().filter(|p| p.exists()).any(|p| differs(p))
 }
 
 fn metadata(plan: &Plan, chunk: usize, shard: Option<(usize, usize)>) -> Vec<(String, String)> {
