@@ -518,6 +518,7 @@ pub fn run(opts: &ReportOptions) -> Result<Report> {
         checks: Vec::new(),
         figures: Vec::new(),
     };
+    global(&mut cx)?;
     sec41(&mut cx)?;
     table1(&mut cx)?;
     sec42(&mut cx)?;
@@ -534,6 +535,100 @@ pub fn run(opts: &ReportOptions) -> Result<Report> {
         plot::draw::write_atomic(path, text.as_bytes())?;
     }
     Ok(report)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Global settings (physics.md §8.1), read from the paper sweep files as the engine resolves
+// them.
+
+fn global(cx: &mut Ctx<'_>) -> Result<()> {
+    let s = "global";
+    let resolve = |file: &str| -> Result<scenario::Scenario> {
+        let path = cx.paper_file(file);
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        scenario::resolve(&Doc::parse(&path.display().to_string(), &text)?)
+    };
+    let sec41 = resolve("sec41_simple.toml")?;
+    let sec42 = resolve("sec42_multi_unit.toml")?;
+    let sec43 = resolve("sec43_continuous.toml")?;
+    // DOFs of the multibody vehicle, for both parameter sets.
+    for name in ["ice-trailer", "table1-calibrated"] {
+        let p = VehicleParams::load(name, None)?;
+        let mb =
+            crate::vehicle::multibody::Multibody::new(&p, sec41.train.speed, sec41.bridge.radius)?;
+        let n = mb.m.nrows();
+        cx.check(
+            s,
+            format!("DOFs per vehicle ({name})"),
+            "31",
+            n.to_string(),
+            "exact",
+            n == 31,
+            None,
+        );
+    }
+    // Rayleigh damping on the first two modes of each paper bridge.
+    for (label, sc) in [
+        ("Sec. 4.1", &sec41),
+        ("Sec. 4.2", &sec42),
+        ("Sec. 4.3", &sec43),
+    ] {
+        let pb = crate::simulation::prepare(sc)?;
+        let xi_target = sc.bridge.damping_ratio;
+        let [f1, f2] = pb.anchor_hz;
+        let xi: Vec<f64> = [f1, f2]
+            .iter()
+            .map(|f| pb.rayleigh.ratio_at(2.0 * std::f64::consts::PI * f))
+            .collect();
+        // Modes 1 and 2: the lowest frequency and the next distinct one (the identical units
+        // of a multi-unit deck repeat each frequency).
+        let lowest = pb.modes.first().map(|m| m.frequency_hz).unwrap_or(f64::NAN);
+        let second = pb
+            .modes
+            .iter()
+            .map(|m| m.frequency_hz)
+            .find(|&f| f > lowest * (1.0 + 1e-6))
+            .unwrap_or(f64::NAN);
+        let ok = (xi[0] - 0.02).abs() < 1e-9
+            && (xi[1] - 0.02).abs() < 1e-9
+            && (xi_target - 0.02).abs() < 1e-12
+            && (f1 - lowest).abs() <= 1e-9 * lowest
+            && (f2 - second).abs() <= 1e-9 * second;
+        cx.check(
+            s,
+            format!("bridge damping ξ on modes 1–2, {label}"),
+            "0.02",
+            format!("{:.4}, {:.4} at {f1:.4} and {f2:.4} Hz", xi[0], xi[1]),
+            "±1e-9, anchored on modes 1 and 2",
+            ok,
+            None,
+        );
+    }
+    for (label, sc) in [("Sec. 4.1", &sec41), ("Sec. 4.3", &sec43)] {
+        let d = sc.train.car_length;
+        cx.check(
+            s,
+            format!("car length d^V, {label}"),
+            "25 m",
+            format!("{d} m"),
+            "exact",
+            d == 25.0,
+            None,
+        );
+    }
+    for (label, sc) in [("Sec. 4.1", &sec41), ("Sec. 4.2", &sec42)] {
+        let r = sc.bridge.radius;
+        cx.check(
+            s,
+            format!("radius R, {label}"),
+            "5000 m",
+            r.map_or("straight".to_string(), |r| format!("{r} m")),
+            "exact",
+            r == Some(5000.0),
+            None,
+        );
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------
