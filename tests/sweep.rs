@@ -11,7 +11,9 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 use vbisweep::output::{read_table, ColumnData, Table};
 use vbisweep::scenario::Doc;
-use vbisweep::sweep::{holds_other_sweep, run, Plan, Progress, RunOptions, RunSummary, SweepSpec};
+use vbisweep::sweep::{
+    clear_sweep_outputs, holds_other_sweep, run, Plan, Progress, RunOptions, RunSummary, SweepSpec,
+};
 
 struct Quiet;
 
@@ -288,6 +290,18 @@ fn resume_refuses_outputs_of_a_different_specification() {
     // The same sweep resumes as a no-op.
     let s = run(&plan, &opts, &Quiet).unwrap();
     assert_eq!((s.computed, s.resumed), (0, 22));
+    // Clearing removes the sweep's own outputs only; then the other sweep runs there.
+    fs::write(out.join("notes.txt"), "kept").unwrap();
+    clear_sweep_outputs(&out).unwrap();
+    let left: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(left, ["notes.txt"]);
+    let s = run(&more, &opts, &Quiet).unwrap();
+    assert_eq!((s.computed, s.resumed), (22, 0));
+    assert!(!holds_other_sweep(&more, &out));
 }
 
 /// `vbisweep run` killed with SIGKILL mid-sweep leaves only complete Parquet files (or *.tmp
@@ -954,21 +968,38 @@ fn selected_jobs_write_time_histories() {
     }
 }
 
-/// Output into a closed pipe (`vbisweep modes FILE | head -1` where head has gone): the
-/// command ends quietly with status 0, without a panic message.
+/// Output into a closed pipe (`vbisweep … | head -1` where head has gone): no panic message,
+/// and the command ends with its own status: 0 for `modes`, 3 for a sweep with a failed job
+/// (whose tables are still written).
 #[test]
 fn a_closed_stdout_pipe_ends_quietly() {
-    let mut child = bin()
-        .args(["modes", "--json"])
-        .arg(fixture("sec41_base.toml"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Close the reading end before the command writes anything.
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let modes = [
+        "modes".into(),
+        "--json".into(),
+        fixture("sec41_base.toml").into_os_string(),
+    ];
+    let run = [
+        "run".into(),
+        fixture("layout_spans.toml").into_os_string(),
+        "--out".into(),
+        out.clone().into_os_string(),
+        "--quiet".into(),
+    ];
+    for (args, code) in [(&modes[..], 0), (&run[..], 3)] {
+        let mut child = bin()
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Close the reading end before the command writes anything.
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
+    }
+    assert_eq!(table(&out.join("jobs.parquet")).num_rows(), 6);
 }

@@ -14,14 +14,23 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
+/// Set once standard output has been found closed (a reader that went away).
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// Standard output for the commands: like `print!`/`println!`, but a closed pipe (`vbisweep …
-/// | head`) ends the process quietly with status 0 instead of a panic, and another write error
-/// is reported once with status 2.
+/// | head`) is not a panic: further output is dropped and the command ends with its own exit
+/// status (failed jobs or checks still say so). Another write error is reported once with
+/// status 2.
 pub(crate) fn write_stdout(args: std::fmt::Arguments<'_>) {
     use std::io::Write;
+    use std::sync::atomic::Ordering;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return;
+    }
     if let Err(e) = std::io::stdout().lock().write_fmt(args) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            return;
         }
         eprintln!("error: cannot write to standard output: {e}");
         std::process::exit(2);

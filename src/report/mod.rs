@@ -265,15 +265,11 @@ impl Ctx<'_> {
         }
         let plan = Plan::build(spec, false)?;
         let out = self.opts.work.join(&name);
-        // The work folder is the report's own: the outputs of an edited sweep file (another
-        // specification, which the runner refuses to resume) are recomputed.
+        // The outputs of an edited sweep file (another specification, which the runner
+        // refuses to resume) are recomputed: the sweep's own tables, manifest, parts and
+        // histories are removed, nothing else in the folder.
         if crate::sweep::holds_other_sweep(&plan, &out) {
-            std::fs::remove_dir_all(&out).map_err(|e| {
-                Error::output(
-                    &out,
-                    format!("cannot clear the outputs of an older sweep: {e}"),
-                )
-            })?;
+            crate::sweep::clear_sweep_outputs(&out)?;
         }
         let t0 = Instant::now();
         let summary = crate::sweep::run(

@@ -1136,8 +1136,12 @@ impl VbiRun<'_> {
                 for w in 0..nw {
                     // Restart on entering the deck and at each joint of a multi-unit deck,
                     // where the units rotate independently at their supports.
-                    let restart =
-                        wk.wheel_on[w] && (!wk.was_on[w] || wk.wheel_unit[w] != wk.was_unit[w]);
+                    // (Also where a wheelset crossed more than one node in a step, which the
+                    // jump correction below does not cover: elements shorter than v Δt.)
+                    let restart = wk.wheel_on[w]
+                        && (!wk.was_on[w]
+                            || wk.wheel_unit[w] != wk.was_unit[w]
+                            || wk.wheel_elem[w].abs_diff(wk.was_elem[w]) > 1);
                     // Crossing a node inside a unit: the rows are C¹ in the vertical bending
                     // DOFs but the twist is linear by element, and on a curved (chord) mesh the
                     // nodal rotations project differently on the two elements' axes, so the

@@ -10,5 +10,7 @@ pub mod runner;
 pub mod spec;
 
 pub use plan::{Job, Plan};
-pub use runner::{holds_other_sweep, merge, run, Progress, RunOptions, RunSummary};
+pub use runner::{
+    clear_sweep_outputs, holds_other_sweep, merge, run, Progress, RunOptions, RunSummary,
+};
 pub use spec::{Axis, SweepSpec};

@@ -502,6 +502,25 @@ pub fn holds_other_sweep(plan: &Plan, out: &Path) -> bool {
     files.iter().filter(|p| p.exists()).any(|p| differs(p))
 }
 
+/// Remove the outputs of an unsharded sweep from `out`, and nothing else: the tables, the
+/// manifest, `parts/` and `histories/` (other files a user keeps there stay).
+pub fn clear_sweep_outputs(out: &Path) -> Result<()> {
+    let rm_file = |p: PathBuf| match std::fs::remove_file(&p) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(&p, e)),
+        _ => Ok(()),
+    };
+    let rm_dir = |p: PathBuf| match std::fs::remove_dir_all(&p) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(&p, e)),
+        _ => Ok(()),
+    };
+    for t in TABLES {
+        rm_file(out.join(format!("{t}.parquet")))?;
+    }
+    rm_file(out.join("manifest.json"))?;
+    rm_dir(out.join("parts"))?;
+    rm_dir(out.join("histories"))
+}
+
 fn metadata(plan: &Plan, chunk: usize, shard: Option<(usize, usize)>) -> Vec<(String, String)> {
     vec![
         (
