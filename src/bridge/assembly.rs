@@ -476,41 +476,20 @@ mod tests {
             s.rail_height = 0.0;
             BridgeModel::build(&s).unwrap()
         };
+        // The rows at the end of element e and at the start of element e + 1.
+        let across = |m: &BridgeModel, e: usize, r0: f64| {
+            let at = |element, xi| m.contact_rows_at(DeckPoint { element, xi }, r0);
+            (at(e, 1.0), at(e + 1, 0.0))
+        };
         for e in 0..model.elements.len() - 1 {
             let (a, b) = (&model.elements[e], &model.elements[e + 1]);
             let (da, db) = (a.gather(&d), b.gather(&d));
-            let ra = model.contact_rows_at(
-                DeckPoint {
-                    element: e,
-                    xi: 1.0,
-                },
-                0.46,
-            );
-            let rb = model.contact_rows_at(
-                DeckPoint {
-                    element: e + 1,
-                    xi: 0.0,
-                },
-                0.46,
-            );
+            let (ra, rb) = across(&model, e, 0.46);
             for k in 0..3 {
                 let (x, y) = (ra[0][k].dot(&da), rb[0][k].dot(&db));
                 assert!((x - y).abs() < 1e-12, "node {}: row {k}: {x} vs {y}", e + 1);
             }
-            let sa = axis.contact_rows_at(
-                DeckPoint {
-                    element: e,
-                    xi: 1.0,
-                },
-                0.0,
-            );
-            let sb = axis.contact_rows_at(
-                DeckPoint {
-                    element: e + 1,
-                    xi: 0.0,
-                },
-                0.0,
-            );
+            let (sa, sb) = across(&axis, e, 0.0);
             for k in 0..2 {
                 let (x, y) = (sa[1][k].dot(&da), sb[1][k].dot(&db));
                 assert!(

@@ -439,8 +439,8 @@ pub struct VbiOutcome {
     /// independently from q̈_c = B z̈ + 2v B′ ż + v² B″ z, over the lateral and vertical rows and
     /// the roll row as b φ: a check of the moving-contact terms of Eq. (13), O(Δt²). (The
     /// position-level constraint itself holds exactly by elimination.) The velocity jumps where
-    /// a wheelset crosses a node (linear twist; nodal rotations projected on the axes of the
-    /// chords of a curved mesh) are added at their crossing times; the integration restarts
+    /// a wheelset crosses a node (the twist is linear by element) are added at their crossing
+    /// times; the integration restarts
     /// at each joint of a multi-unit deck, where the units rotate independently.
     pub constraint_drift: f64,
     /// Number of steps.
@@ -1142,10 +1142,10 @@ impl VbiRun<'_> {
                         && (!wk.was_on[w]
                             || wk.wheel_unit[w] != wk.was_unit[w]
                             || wk.wheel_elem[w].abs_diff(wk.was_elem[w]) > 1);
-                    // Crossing a node inside a unit: the rows are C¹ in the vertical bending
-                    // DOFs but the twist is linear by element, and on a curved (chord) mesh the
-                    // nodal rotations project differently on the two elements' axes, so the
-                    // rail slope — and q̇_c = B ż + v B′ z — jumps at the node, at a time t*
+                    // Crossing a node inside a unit: the rails are continuous and w, v are C¹,
+                    // but the twist is linear by element, so the rows with a twist term (the
+                    // lateral row's (h_r + r₀) θ_x, the vertical row's e θ_x, the roll row)
+                    // change slope at the node, and q̇_c = B ż + v B′ z jumps there, at a time t*
                     // known from the wheelset's arc position. No acceleration integrates a
                     // velocity jump: it is taken from the two sides (Δv = q̇_c − the integrated
                     // velocity) and its displacement Δv (t − t*) added.

@@ -466,11 +466,7 @@ fn out_dir_error(dir: &Path, e: &std::io::Error) -> Error {
 /// stored in `vbisweep.spec`), not only the same job ids: a plan that gains a constant axis, say,
 /// keeps its job ids but its tables gain a column.
 fn check_same_spec(path: &Path, md: &[(String, String)], plan: &Plan) -> Result<()> {
-    let stored = md
-        .iter()
-        .find(|(k, _)| k == "vbisweep.spec")
-        .map(|(_, v)| v);
-    if stored != Some(&plan.spec_json()) {
+    if !same_spec(md, &plan.spec_json()) {
         return Err(Error::output(
             path,
             "holds jobs of a different sweep specification (its base scenario or axes differ \
@@ -480,17 +476,16 @@ fn check_same_spec(path: &Path, md: &[(String, String)], plan: &Plan) -> Result<
     Ok(())
 }
 
+/// Whether a table's footer metadata carries this sweep specification.
+fn same_spec(md: &[(String, String)], spec: &str) -> bool {
+    md.iter().any(|(k, v)| k == "vbisweep.spec" && v == spec)
+}
+
 /// Whether `out` holds tables or part files of a sweep other than `plan` (a different
 /// specification), which [`run`] with `resume` would refuse.
 pub fn holds_other_sweep(plan: &Plan, out: &Path) -> bool {
     let spec = plan.spec_json();
-    let differs = |p: &Path| match read_table(p) {
-        Ok((_, md)) => md
-            .iter()
-            .find(|(k, _)| k == "vbisweep.spec")
-            .is_none_or(|(_, v)| *v != spec),
-        Err(_) => false,
-    };
+    let differs = |p: &Path| read_table(p).is_ok_and(|(_, md)| !same_spec(&md, &spec));
     let mut files = vec![out.join("jobs.parquet")];
     if let Ok(rd) = std::fs::read_dir(out.join("parts")) {
         files.extend(rd.flatten().map(|e| e.path()).filter(|p| {
