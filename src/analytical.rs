@@ -402,7 +402,7 @@ pub fn curved_beam_in_plane_hz(
     let f_straight = simple_beam_frequency_hz(n, span_m, ei_lateral, mass_per_length)?;
     let R = radius("radius_m", radius_m)?;
     let EA = positive("ea", ea)?;
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         return Ok(f_straight);
     }
     let nf = n as f64;

@@ -93,6 +93,31 @@ impl Error {
         }
     }
 
+    /// The same error, saying which input it came from (a scenario file, `--set`, an axis):
+    /// numerical failures and invalid combinations carry no source of their own.
+    pub fn in_source(self, source: &str) -> Self {
+        match self {
+            Error::Numerical { context, message } => Error::Numerical {
+                context: format!("{source}: {context}"),
+                message,
+            },
+            Error::Invalid(m) => Error::Invalid(format!("{source}: {m}")),
+            other => other,
+        }
+    }
+
+    /// A numerical failure with the input keys that set the failing quantity appended, so the
+    /// message says what to look at.
+    pub fn with_keys(self, keys: &str) -> Self {
+        match self {
+            Error::Numerical { context, message } => Error::Numerical {
+                context,
+                message: format!("{message} (set by {keys})"),
+            },
+            other => other,
+        }
+    }
+
     /// Table read/write error helper.
     pub fn output(path: impl AsRef<std::path::Path>, message: impl fmt::Display) -> Self {
         Error::Output {

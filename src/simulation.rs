@@ -1,8 +1,9 @@
 //! Run one job: prepare (or reuse) the bridge, build the train, integrate, reduce.
 //! No I/O and no threads here.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::reduce::{sperling_with, FftPlanner, RideDirection};
+use crate::scenario::limits::check_job_size;
 use crate::scenario::{Scenario, VehicleModel};
 use crate::solver::vbi::{CarModel, CarRecord, VbiRun};
 use crate::solver::{
@@ -97,9 +98,34 @@ pub fn bridge_key(sc: &Scenario) -> String {
     .to_string()
 }
 
+/// Keys that set the bridge's matrices, named when its analysis fails.
+const BRIDGE_KEYS: &str = "bridge.span_length_m, bridge.radius_m, bridge.youngs_modulus_pa, \
+     bridge.shear_modulus_pa or poisson_ratio, bridge.i_vertical_m4, bridge.i_lateral_m4, \
+     bridge.torsion_constant_m4, bridge.mass_per_length_kg_m, bridge.area_m2, \
+     bridge.torsional_mass_kg_m, bridge.elements_per_span, bridge.supports, \
+     solver.modal_cutoff_hz";
+
+/// Keys that set a coupled time step, named when the response stops being finite.
+const STEP_KEYS: &str = "solver.dt_s, solver.newmark_gamma, solver.newmark_beta, the bridge \
+     (bridge.*) and the vehicle (vehicle.params, vehicle.damping_scale, train.speed_kmh)";
+
+/// A failed bridge analysis, naming the keys that set the bridge.
+pub fn explain_bridge_failure(e: Error) -> Error {
+    e.with_keys(BRIDGE_KEYS)
+}
+
+/// A failed vehicle analysis, naming the vehicle file.
+pub fn explain_vehicle_failure(e: Error, p: &VehicleParams) -> Error {
+    e.with_keys(&format!(
+        "the masses, inertias, springs and geometry of vehicle `{}` (vehicle.params)",
+        p.name
+    ))
+}
+
 /// Prepare the bridge of a scenario.
 pub fn prepare(sc: &Scenario) -> Result<PreparedBridge> {
     PreparedBridge::new(&sc.bridge, &sc.observe, sc.solver.modal_cutoff_hz)
+        .map_err(explain_bridge_failure)
 }
 
 /// Wheelset positions of the multibody car, m ahead of its centre, front first.
@@ -238,6 +264,7 @@ pub fn simulate_recorded(
     history: Option<&mut ObsHistory>,
     vehicles: Option<&mut VehicleHistory>,
 ) -> Result<JobOutcome> {
+    check_job_size(sc, "scenario")?;
     let newmark = Newmark::new(sc.solver.dt, sc.solver.gamma, sc.solver.beta)?;
     let train = &sc.train;
     let v = train.speed;
@@ -256,11 +283,13 @@ pub fn simulate_recorded(
                 static_correction: sc.solver.static_correction,
             };
             let steps = ((run.exit_time() + sc.solver.free_vibration) / newmark.dt).ceil() as usize;
-            (run.run(history)?, Vec::new(), f64::NAN, steps, Vec::new())
+            let points = run.run(history).map_err(|e| e.with_keys(STEP_KEYS))?;
+            (points, Vec::new(), f64::NAN, steps, Vec::new())
         }
         (model, Some(p)) => {
             let (car, freqs) = if model == VehicleModel::Multibody3d {
-                let f: Vec<f64> = vehicle_modes(p)?
+                let f: Vec<f64> = vehicle_modes(p)
+                    .map_err(|e| explain_vehicle_failure(e, p))?
                     .iter()
                     .filter(|m| {
                         !matches!(m.kind, VehicleModeKind::Bogie | VehicleModeKind::Wheelset)
@@ -268,11 +297,15 @@ pub fn simulate_recorded(
                     .take(5)
                     .map(|m| m.frequency_hz)
                     .collect();
-                (multibody_car(p, v, sc.bridge.radius, &newmark)?, f)
+                let car = multibody_car(p, v, sc.bridge.radius, &newmark)
+                    .map_err(|e| explain_vehicle_failure(e, p))?;
+                (car, f)
             } else {
                 let (ms, k, _) = sprung_mass_per_axle(p);
                 let f = (k / ms).sqrt() / (2.0 * std::f64::consts::PI);
-                (sprung_mass_car(p, v, sc.bridge.radius, &newmark)?, vec![f])
+                let car = sprung_mass_car(p, v, sc.bridge.radius, &newmark)
+                    .map_err(|e| explain_vehicle_failure(e, p))?;
+                (car, vec![f])
             };
             let run = VbiRun {
                 bridge,
@@ -286,7 +319,9 @@ pub fn simulate_recorded(
                 free_vibration: sc.solver.free_vibration,
                 keep_histories: true,
             };
-            let out = run.run_recorded(history, vehicles)?;
+            let out = run
+                .run_recorded(history, vehicles)
+                .map_err(|e| e.with_keys(STEP_KEYS))?;
             // One FFT plan for all the cars' histories (they have one length).
             let mut planner = FftPlanner::new();
             let cars = out

@@ -840,13 +840,16 @@ fn assert_names(msg: &str, parts: &[&str]) {
 #[test]
 fn bad_speed_is_rejected() {
     let msg = error_for("speed_kmh = 314.0", "speed_kmh = -10.0");
-    assert_names(&msg, &[FILE, "train.speed_kmh", "-10", "positive"]);
+    assert_names(
+        &msg,
+        &[FILE, "train.speed_kmh", "-10", "from 1 to 1000 km/h"],
+    );
 }
 
 #[test]
 fn zero_car_length_is_rejected() {
     let msg = error_for("car_length_m = 25.0", "car_length_m = 0.0");
-    assert_names(&msg, &[FILE, "train.car_length_m", "0", "positive"]);
+    assert_names(&msg, &[FILE, "train.car_length_m", "0", "from 1 to 100 m"]);
 }
 
 /// 100 cars of 25 m = 2500 m > the 1000 m limit (scenario::MAX_TRAIN_LENGTH_M).
@@ -869,25 +872,29 @@ fn unknown_hslm_is_rejected() {
 fn non_positive_time_step_is_rejected() {
     for bad in ["0.0", "-0.001"] {
         let msg = error_for("dt_s = 0.001", &format!("dt_s = {bad}"));
-        assert_names(&msg, &[FILE, "solver.dt_s", bad, "positive"]);
+        assert_names(&msg, &[FILE, "solver.dt_s", bad, "from 1e-6 to 0.1 s"]);
     }
 }
 
-/// γ = 0.4 < 1/2 and β = 0.1 < γ/2 are not unconditionally stable (physics.md §3.8 uses
-/// average acceleration, γ = 1/2, β = 1/4). Note: for a bad γ the reader currently names the
-/// key `solver.newmark_beta` with the β value (the message itself says `gamma = 0.4`), hence
-/// the `solver.newmark_` prefix below.
+/// γ = 0.4 < 1/2 and β = 0.1 are outside the ranges of unconditionally stable, sensible
+/// Newmark parameters (physics.md §3.8 uses average acceleration, γ = 1/2, β = 1/4), and
+/// γ = 0.9 with β = 0.3 < γ/2 is in range but not unconditionally stable.
 #[test]
 fn unstable_newmark_parameters_are_rejected() {
     let msg = error_for("", "newmark_gamma = 0.4");
     assert_names(
         &msg,
-        &[FILE, "solver.newmark_gamma", "= 0.4", "gamma >= 0.5"],
+        &[FILE, "solver.newmark_gamma", "= 0.4", "from 0.5 to 1"],
     );
     let msg = error_for("", "newmark_beta = 0.1");
     assert_names(
         &msg,
-        &[FILE, "solver.newmark_beta", "0.1", "beta >= gamma/2"],
+        &[FILE, "solver.newmark_beta", "0.1", "from 0.25 to 1"],
+    );
+    let msg = error_for("", "newmark_gamma = 0.9\nnewmark_beta = 0.3");
+    assert_names(
+        &msg,
+        &[FILE, "solver.newmark_beta", "0.3", "beta >= gamma/2"],
     );
 }
 

@@ -127,7 +127,7 @@ fn missing_required_key() {
         FILE,
         "bridge.span_length_m",
         "<missing>",
-        "a positive number",
+        "a number from 1 to 300 m",
     );
     let e = bridge_error(&with("youngs_modulus_pa", None), &[]);
     assert_input(
@@ -135,7 +135,7 @@ fn missing_required_key() {
         FILE,
         "bridge.youngs_modulus_pa",
         "<missing>",
-        "a positive number",
+        "a number from 1e9 to 1e12 Pa",
     );
 }
 
@@ -164,7 +164,7 @@ fn wrong_type() {
         FILE,
         "bridge.spans",
         "\"three\"",
-        "a non-negative whole number",
+        "a whole number from 1 to 100",
     );
     let e = bridge_error(&with("span_length_m", Some("\"32\"")), &[]);
     assert_input(
@@ -172,7 +172,7 @@ fn wrong_type() {
         FILE,
         "bridge.span_length_m",
         "\"32\"",
-        "a positive finite number",
+        "a number from 1 to 300 m",
     );
     let e = bridge_error(&with("layout", Some("3")), &[]);
     assert_input(&e, FILE, "bridge.layout", "3", "a string");
@@ -192,7 +192,7 @@ fn zero_negative_or_nan_length() {
             FILE,
             "bridge.span_length_m",
             shown,
-            "a positive finite number",
+            "a number from 1 to 300 m",
         );
     }
     let e = bridge_error(&with("span_length_m", Some("inf")), &[]);
@@ -201,7 +201,7 @@ fn zero_negative_or_nan_length() {
         FILE,
         "bridge.span_length_m",
         "inf",
-        "a positive finite number",
+        "a number from 1 to 300 m",
     );
     let e = bridge_error(&with("radius_m", Some("-100.0")), &[]);
     assert_input(&e, FILE, "bridge.radius_m", "-100.0", "or \"straight\"");
@@ -215,7 +215,7 @@ fn zero_or_negative_stiffness() {
         FILE,
         "bridge.youngs_modulus_pa",
         "0",
-        "a positive finite number",
+        "a number from 1e9 to 1e12 Pa",
     );
     let e = bridge_error(&with("i_vertical_m4", Some("-1")), &[]);
     assert_input(
@@ -223,7 +223,7 @@ fn zero_or_negative_stiffness() {
         FILE,
         "bridge.i_vertical_m4",
         "-1",
-        "a positive finite number",
+        "a number from 1e-4 to 1e4",
     );
     let e = bridge_error(&with("torsion_constant_m4", Some("0.0")), &[]);
     assert_input(
@@ -231,7 +231,7 @@ fn zero_or_negative_stiffness() {
         FILE,
         "bridge.torsion_constant_m4",
         "0.0",
-        "a positive finite number",
+        "a number from 1e-4 to 1e4",
     );
 }
 
@@ -243,7 +243,7 @@ fn zero_spans() {
         FILE,
         "bridge.spans",
         "0",
-        "a whole number of spans >= 1",
+        "a whole number from 1 to 100",
     );
     let text = with("spans", Some("0")).replace("\"simple\"", "\"continuous\"");
     let e = bridge_error(&text, &[]);
@@ -252,7 +252,7 @@ fn zero_spans() {
         FILE,
         "bridge.spans",
         "0",
-        "a whole number of spans >= 1",
+        "a whole number from 1 to 100",
     );
 }
 
@@ -332,7 +332,7 @@ fn set_override_errors_name_set() {
         "--set",
         "bridge.span_length_m",
         "-5",
-        "a positive finite number",
+        "a number from 1 to 300 m",
     );
     assert!(!e.to_string().contains(FILE), "{e}");
     let e = bridge_error(BASE, &["bridge.spans=\"three\""]);
@@ -341,7 +341,7 @@ fn set_override_errors_name_set() {
         "--set",
         "bridge.spans",
         "\"three\"",
-        "a non-negative whole number",
+        "a whole number from 1 to 100",
     );
     let e = bridge_error(BASE, &["bridge.spam=1"]);
     assert_input(&e, "--set", "bridge.spam", "1", "a known key of [bridge]");
@@ -359,7 +359,7 @@ fn set_override_errors_name_set() {
         "--set",
         "bridge.youngs_modulus_pa",
         "nan",
-        "a positive finite number",
+        "a number from 1e9 to 1e12 Pa",
     );
     // malformed assignments
     let e = bridge_error(BASE, &["bridge.spans"]);

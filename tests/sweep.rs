@@ -284,7 +284,7 @@ fn resume_refuses_outputs_of_a_different_specification() {
     };
     let err = run(&more, &opts, &Quiet).unwrap_err().to_string();
     assert!(
-        err.contains("jobs.parquet") && err.contains("different sweep specification"),
+        err.contains("jobs.parquet") && err.contains("different sweep (another spec)"),
         "{err}"
     );
     // The same sweep resumes as a no-op.
@@ -328,7 +328,7 @@ fn killed_run_resumes_to_identical_tables() {
     let jobs_parts = |dir: &Path| {
         names_in(dir)
             .into_iter()
-            .filter(|n| n.starts_with("jobs-") && n.ends_with(".parquet"))
+            .filter(|n| n.starts_with("chunk-") && n.ends_with(".json"))
             .count()
     };
     let t0 = Instant::now();
@@ -387,6 +387,30 @@ fn killed_run_resumes_to_identical_tables() {
                 assert_eq!(name, "parts", "unexpected directory {}", p.display());
                 continue;
             }
+            // The folder's lock, the parts folder's mark, and the chunk records (the marker
+            // that a chunk's parts are complete, written after them).
+            if name == ".vbisweep.lock" || name == ".vbisweep" {
+                continue;
+            }
+            if let Some(c) = name
+                .strip_prefix("chunk-")
+                .and_then(|r| r.strip_suffix(".json"))
+            {
+                for t in ["jobs", "bridge", "vehicles", "timings"] {
+                    let q = parts.join(format!("{t}-{c}.parquet"));
+                    read_table(&q).unwrap_or_else(|e| panic!("{}: {e}", q.display()));
+                }
+                let (t, _) = read_table(&parts.join(format!("jobs-{c}.parquet"))).unwrap();
+                let c: usize = c.parse().unwrap();
+                assert_eq!(
+                    t.num_rows(),
+                    4.min(n_jobs - 4 * c),
+                    "{name}: rows of chunk {c}"
+                );
+                complete += 1;
+                done_rows += t.num_rows();
+                continue;
+            }
             if name.ends_with(".parquet") {
                 let (t, md) = read_table(&p).unwrap_or_else(|e| {
                     panic!("{} is not readable after SIGKILL: {e}", p.display())
@@ -395,24 +419,7 @@ fn killed_run_resumes_to_identical_tables() {
                     md.contains(&("vbisweep.total_jobs".to_string(), n_jobs.to_string())),
                     "{name}: {md:?}"
                 );
-                if let Some(c) = name
-                    .strip_prefix("jobs-")
-                    .and_then(|r| r.strip_suffix(".parquet"))
-                {
-                    // The jobs part is written last: its chunk's other parts are complete too.
-                    for other in ["bridge", "vehicles", "timings"] {
-                        let q = parts.join(format!("{other}-{c}.parquet"));
-                        read_table(&q).unwrap_or_else(|e| panic!("{}: {e}", q.display()));
-                    }
-                    let c: usize = c.parse().unwrap();
-                    assert_eq!(
-                        t.num_rows(),
-                        4.min(n_jobs - 4 * c),
-                        "{name}: rows of chunk {c}"
-                    );
-                    complete += 1;
-                    done_rows += t.num_rows();
-                }
+                let _ = t;
             } else {
                 assert!(
                     name.ends_with(".tmp"),
@@ -567,6 +574,8 @@ fn merged_shards_equal_the_unsharded_run() {
         let f = format!("{t}.shard-1-of-3.parquet");
         fs::copy(d("s1").join(&f), d("s1copy").join(&f)).unwrap();
     }
+    let f = "manifest.shard-1-of-3.json";
+    fs::copy(d("s1").join(f), d("s1copy").join(f)).unwrap();
     let o = run_bin(&[
         &"merge",
         &d("s1"),
@@ -626,7 +635,7 @@ fn empty_shards_merge_to_the_unsharded_run() {
         dirs.push(out);
     }
     let merged = tmp.path().join("merged");
-    vbisweep::sweep::merge(&dirs, &merged).unwrap();
+    vbisweep::sweep::merge(&dirs, &merged, false).unwrap();
     assert_same_outputs(&reference, &merged);
 }
 

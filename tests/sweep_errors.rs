@@ -212,7 +212,7 @@ fn range_with_too_many_points() {
         FILE,
         "sweep.axis[0].step",
         "0.000000001",
-        &["at most 10000000 points"],
+        &["at most 1000000 points"],
     );
 }
 
@@ -286,7 +286,7 @@ fn negative_speed_in_values() {
         &format!("{FILE} (sweep.axis[0])"),
         "train.speed_kmh",
         "-200.0",
-        &["a positive finite number"],
+        &["a number from 1 to 1000 km/h"],
     );
 }
 
@@ -302,7 +302,7 @@ fn invalid_values_of_other_keys() {
         &format!("{FILE} (sweep.axis[0])"),
         "train.speed_kmh",
         "\"fast\"",
-        &["a positive finite number"],
+        &["a number from 1 to 1000 km/h"],
     );
     let e = plan_error(
         &axis("key = \"bridge.layout\"\nvalues = [\"simple\", \"curved\"]"),
@@ -326,7 +326,7 @@ fn invalid_values_of_other_keys() {
         &format!("{FILE} (sweep.axis[0])"),
         "train.s_b",
         "-0.2",
-        &["a positive S^B"],
+        &["S^B = v/(f L): a number from 1e-3 to 10"],
     );
 }
 
@@ -512,7 +512,7 @@ fn unknown_key_and_bad_values_in_sweep() {
             FILE,
             "sweep.max_jobs",
             shown,
-            &["a positive whole number"],
+            &["a whole number of jobs from 1 to 10000000"],
         );
     }
     let e = plan_error(&sweep("[sweep]\naxis = 5"), &[], false);
@@ -549,7 +549,7 @@ fn invalid_base_without_axes_is_an_error_not_a_failed_job() {
         FILE,
         "bridge.damping_ratio",
         "1.5",
-        &["a ratio in [0, 1)"],
+        &["a number from 0 to 0.2"],
     );
 }
 
@@ -607,7 +607,13 @@ fn malformed_axis_options() {
     }
     // A value invalid for its key names --axis as the source.
     let e = plan_error(BASE, &["train.speed_kmh=100,-5"], false);
-    assert_input(&e, "--axis", "train.speed_kmh", "-5", &["a positive"]);
+    assert_input(
+        &e,
+        "--axis",
+        "train.speed_kmh",
+        "-5",
+        &["from 1 to 1000 km/h"],
+    );
     let e = plan_error(BASE, &["speed=100,200"], false);
     assert_input(
         &e,
@@ -756,7 +762,7 @@ fn binary_exits_with_2_on_bad_options() {
         assert_exit_2(
             &o,
             &[&format!(
-                "--shard: key `shard` = {shard}: expected K/N with 1 <= K <= N"
+                "--shard: key `shard` = {shard}: expected K/N with whole numbers 1 <= K <= N"
             )],
         );
     }
@@ -814,20 +820,19 @@ fn binary_exits_with_2_on_bad_options() {
         &o,
         &[
             &format!(
-                "{}: holds the finished tables of a different sweep",
+                "{}: holds the output of a different sweep (another spec)",
                 jobs.display()
             ),
-            "(1 jobs; this one has 2)",
+            "use a new --out",
         ],
     );
     assert_eq!(std::fs::read(&jobs).unwrap(), before);
 
     // --resume on the part files of another sweep: a jobs part of this one-job sweep planted
-    // as chunk 0 of a two-job sweep.
+    // as chunk 0 of a two-job sweep, in a parts folder without this sweep's mark.
     let other = tmp.path().join("other");
     std::fs::create_dir_all(other.join("parts")).unwrap();
-    let part = other.join("parts/jobs-000000.parquet");
-    std::fs::copy(&jobs, &part).unwrap();
+    std::fs::copy(&jobs, other.join("parts/jobs-000000.parquet")).unwrap();
     let o = vbisweep(&[
         &"run",
         &base,
@@ -841,8 +846,8 @@ fn binary_exits_with_2_on_bad_options() {
     assert_exit_2(
         &o,
         &[&format!(
-            "{}: holds jobs of a different sweep; use a new --out",
-            part.display()
+            "{}: is not a parts folder of this sweep (its mark .vbisweep is missing",
+            other.join("parts").display()
         )],
     );
     assert!(!other.join("jobs.parquet").exists());

@@ -487,7 +487,7 @@ fn negative_mass_is_rejected() {
     assert_eq!(file, "bad.toml");
     assert_eq!(key, "car_body.mass_kg");
     assert_eq!(value, "-44000.0");
-    assert!(expected.contains("positive"), "{expected}");
+    assert!(expected.contains("from 1000 to 2e5 kg"), "{expected}");
 }
 
 #[test]
@@ -495,14 +495,14 @@ fn zero_stiffness_is_rejected() {
     let (_, key, value, expected) = input_error(&replaced("kz_n_m = 3.0e5", "kz_n_m = 0.0"));
     assert_eq!(key, "secondary.kz_n_m");
     assert_eq!(value, "0.0");
-    assert!(expected.contains("positive"), "{expected}");
+    assert!(expected.contains("from 1000 to 1e9 N/m"), "{expected}");
 }
 
 #[test]
 fn negative_damping_is_rejected() {
     let (_, key, _, expected) = input_error(&replaced("cz_n_s_m = 5.0e4", "cz_n_s_m = -1.0"));
     assert_eq!(key, "primary.cz_n_s_m");
-    assert!(expected.contains(">= 0"), "{expected}");
+    assert!(expected.contains("from 0 to 1e7 N s/m"), "{expected}");
 }
 
 #[test]

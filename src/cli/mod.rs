@@ -5,7 +5,7 @@ use crate::analytical;
 use crate::bridge::modal::{modes, ModeSelection};
 use crate::bridge::BridgeModel;
 use crate::error::Result;
-use crate::scenario::{self, Doc};
+use crate::scenario::{self, limits, Doc};
 use crate::simulation;
 use crate::solver::{ObsHistory, VehicleHistory};
 use crate::sweep::{Plan, Progress, RunOptions, SweepSpec};
@@ -143,6 +143,9 @@ pub enum Command {
         /// Output directory (default: the first directory).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the tables of another sweep in the output directory.
+        #[arg(long)]
+        force: bool,
     },
     /// Print the bridge modes (and the critical speeds when the scenario has a car length).
     Modes {
@@ -238,9 +241,9 @@ pub fn run(cli: Cli) -> Result<i32> {
             figures,
             threads,
         } => cmd_report(root, work, quick, check, report, figures, threads),
-        Command::Merge { dirs, out } => {
+        Command::Merge { dirs, out, force } => {
             let out = out.unwrap_or_else(|| dirs[0].clone());
-            let written = crate::sweep::merge(&dirs, &out)?;
+            let written = crate::sweep::merge(&dirs, &out, force)?;
             for w in written {
                 outln!("wrote {}", w.display());
             }
@@ -260,18 +263,42 @@ fn critical_speeds(f_hz: f64, car_length: f64, span: f64) -> (Vec<f64>, Vec<f64>
     (res, can)
 }
 
-fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool) -> Result<i32> {
-    let doc = sa.load()?;
-    let spec = scenario::bridge_spec(&doc)?;
-    let model = BridgeModel::build(&spec)?;
-    let sel = match cutoff_hz {
-        Some(c) => ModeSelection::UpTo {
+/// The `modes` selection: `--count N` or `--cutoff-hz F`, each within its limit.
+fn mode_selection(count: usize, cutoff_hz: Option<f64>) -> Result<ModeSelection> {
+    if let Some(c) = cutoff_hz {
+        let range = scenario::ranges::range_of("solver.modal_cutoff_hz")
+            .ok_or_else(|| crate::Error::Invalid("no range for the cut-off".into()))?;
+        if !range.contains(c) {
+            return Err(crate::Error::input(
+                "--cutoff-hz",
+                "cutoff_hz",
+                c,
+                range.expected(),
+            ));
+        }
+        return Ok(ModeSelection::UpTo {
             cutoff_hz: c,
             min: 1,
-        },
-        None => ModeSelection::Count(count),
-    };
-    let ms = modes(&model, sel)?;
+        });
+    }
+    if !(1..=limits::MAX_MODE_COUNT).contains(&count) {
+        return Err(crate::Error::input(
+            "--count",
+            "count",
+            count,
+            format!("a number of modes from 1 to {}", limits::MAX_MODE_COUNT),
+        ));
+    }
+    Ok(ModeSelection::Count(count))
+}
+
+fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool) -> Result<i32> {
+    let sel = mode_selection(count, cutoff_hz)?;
+    let doc = sa.load()?;
+    let spec = scenario::bridge_spec(&doc)?;
+    let in_file = |e: crate::Error| simulation::explain_bridge_failure(e).in_source(doc.file());
+    let model = BridgeModel::build(&spec).map_err(in_file)?;
+    let ms = modes(&model, sel).map_err(in_file)?;
     // Vehicle modes when the scenario names a sprung-mass or multibody vehicle.
     let multibody = doc
         .get("vehicle.model")
@@ -285,7 +312,8 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
         false => None,
     };
     let vmodes = match &vehicle {
-        Some(p) => crate::vehicle::modal::vehicle_modes(p)?,
+        Some(p) => crate::vehicle::modal::vehicle_modes(p)
+            .map_err(|e| simulation::explain_vehicle_failure(e, p).in_source(doc.file()))?,
         None => Vec::new(),
     };
     let vehicle_rows: Vec<serde_json::Value> = vmodes
@@ -412,16 +440,18 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
 fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>) -> Result<i32> {
     let doc = sa.load()?;
     let sc = scenario::resolve(&doc)?;
-    let prepared = simulation::prepare(&sc)?;
+    let in_file = |e: crate::Error| e.in_source(doc.file());
+    let prepared = simulation::prepare(&sc).map_err(in_file)?;
     let mut hist = history.map(|_| (ObsHistory::default(), VehicleHistory::default()));
     let out = match hist.as_mut() {
-        Some((h, vh)) => simulation::simulate_recorded(&sc, &prepared, Some(h), Some(vh))?,
-        None => simulation::simulate(&sc, &prepared, None)?,
-    };
+        Some((h, vh)) => simulation::simulate_recorded(&sc, &prepared, Some(h), Some(vh)),
+        None => simulation::simulate(&sc, &prepared, None),
+    }
+    .map_err(in_file)?;
     if let (Some(path), Some((h, vh))) = (history, hist) {
         let spec = serde_json::to_string(&sc).unwrap_or_default();
         let stem = path.with_extension("");
-        for p in crate::sweep::runner::write_histories(
+        for p in crate::sweep::tables::write_histories(
             &stem,
             &h,
             &vh,
@@ -535,38 +565,73 @@ impl Progress for Bar {
     fn finish(&self) {
         self.0.finish_and_clear();
     }
+    fn warn(&self, message: &str) {
+        self.0.suspend(|| eprintln!("warning: {message}"));
+    }
 }
 
+/// The shard: `--shard K/N`, else the Slurm array variables, else none.
 fn parse_shard(arg: Option<String>) -> Result<Option<(usize, usize)>> {
-    let text = match arg {
-        Some(s) => s,
-        None => match (
-            std::env::var("SLURM_ARRAY_TASK_ID"),
-            std::env::var("SLURM_ARRAY_TASK_COUNT"),
-        ) {
-            (Ok(id), Ok(n)) => {
-                // Slurm array ids are usually 0-based when the array is 0..N-1; accept both by
-                // using SLURM_ARRAY_TASK_MIN when present.
-                let min = std::env::var("SLURM_ARRAY_TASK_MIN")
-                    .ok()
-                    .and_then(|m| m.parse::<usize>().ok())
-                    .unwrap_or(0);
-                let id: usize = id.parse().map_err(|_| {
-                    crate::Error::input("SLURM_ARRAY_TASK_ID", "shard", &id, "a whole number")
-                })?;
-                format!("{}/{}", id - min.min(id) + 1, n)
-            }
-            _ => return Ok(None),
-        },
-    };
-    let bad = || crate::Error::input("--shard", "shard", &text, "K/N with 1 <= K <= N");
+    match arg {
+        Some(text) => parse_shard_text(&text).map(Some),
+        None => shard_from_slurm(),
+    }
+}
+
+fn shard_expected() -> String {
+    format!(
+        "K/N with whole numbers 1 <= K <= N <= {}",
+        limits::MAX_SHARDS
+    )
+}
+
+fn parse_shard_text(text: &str) -> Result<(usize, usize)> {
+    let bad = || crate::Error::input("--shard", "shard", text, shard_expected());
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let k: usize = k.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if k == 0 || n == 0 || k > n {
+    if k == 0 || n == 0 || k > n || n > limits::MAX_SHARDS {
         return Err(bad());
     }
-    Ok(Some((k, n)))
+    Ok((k, n))
+}
+
+/// The shard of a Slurm array task: K = SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN + 1 of
+/// N = SLURM_ARRAY_TASK_COUNT. Errors name the variables, not `--shard`.
+fn shard_from_slurm() -> Result<Option<(usize, usize)>> {
+    let (Ok(id), Ok(count)) = (
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+        std::env::var("SLURM_ARRAY_TASK_COUNT"),
+    ) else {
+        return Ok(None);
+    };
+    let min = std::env::var("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|_| "0".to_string());
+    let whole = |name: &str, v: &str| {
+        v.trim().parse::<usize>().map_err(|_| {
+            crate::Error::input(name, "shard", v, "a whole number (from a Slurm job array)")
+        })
+    };
+    let (id_n, count_n, min_n) = (
+        whole("SLURM_ARRAY_TASK_ID", &id)?,
+        whole("SLURM_ARRAY_TASK_COUNT", &count)?,
+        whole("SLURM_ARRAY_TASK_MIN", &min)?,
+    );
+    let k = id_n.checked_sub(min_n).map(|d| d + 1);
+    match k {
+        Some(k) if k <= count_n && (1..=limits::MAX_SHARDS).contains(&count_n) => {
+            Ok(Some((k, count_n)))
+        }
+        _ => Err(crate::Error::input(
+            "SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT",
+            "shard",
+            format!("task {id} of an array from {min} with {count} tasks"),
+            format!(
+                "a task id from MIN to MIN + COUNT - 1 (shard {}; pass --shard K/N to set it \
+                 explicitly)",
+                shard_expected()
+            ),
+        )),
+    }
 }
 
 fn cmd_run(
@@ -612,6 +677,17 @@ fn cmd_run(
 }
 
 fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
+    if samples > limits::MAX_PLAN_SAMPLES {
+        return Err(crate::Error::input(
+            "--samples",
+            "samples",
+            samples,
+            format!(
+                "a number of sample jobs from 0 to {}",
+                limits::MAX_PLAN_SAMPLES
+            ),
+        ));
+    }
     let plan = sa.plan()?;
     let n = plan.jobs.len();
     let invalid = plan.jobs.iter().filter(|j| j.error.is_some()).count();

@@ -1,6 +1,7 @@
 //! Tidy columnar tables, written to and read from Parquet files atomically.
 //!
-//! A [`Table`] is a list of named, equally long, non-nullable columns ([`ColumnData`]). Tables
+//! A [`Table`] is a list of named, equally long columns ([`ColumnData`]), each optionally
+//! nullable (a validity mask: a value that does not apply is a Parquet null). Tables
 //! are written with [`write_table`] (one row group) or streamed with [`TableWriter`] (one row
 //! group per [`TableWriter::write`] call) and read back with [`read_table`].
 //!
@@ -23,6 +24,7 @@ use std::sync::Arc;
 use arrow::array::{
     Array, ArrayRef, AsArray, BooleanArray, Float64Array, Int64Array, StringArray, UInt64Array,
 };
+use arrow::buffer::{BooleanBuffer, NullBuffer, ScalarBuffer};
 use arrow::datatypes::{DataType, Field, Float64Type, Int64Type, Schema, SchemaRef, UInt64Type};
 use arrow::record_batch::RecordBatch;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -41,7 +43,7 @@ pub const TEMP_SUFFIX: &str = ".tmp";
 /// reserved: it may not be passed as user metadata and [`read_table`] does not return it.
 pub const ARROW_SCHEMA_KEY: &str = parquet::arrow::ARROW_SCHEMA_META_KEY;
 
-/// The values of one column. Every variant is non-nullable.
+/// The values of one column (nulls, where the column has them, are in [`Column::valid`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
     /// 64-bit floats (Arrow `Float64`); NaN is stored as NaN.
@@ -122,6 +124,25 @@ impl ColumnData {
         }
     }
 
+    /// Sets the values from row `from` on whose `valid` entry is false to the placeholder
+    /// (NaN, 0, false, "").
+    fn blank_nulls(&mut self, from: usize, valid: &[bool]) {
+        fn blank<T: Clone>(v: &mut [T], from: usize, valid: &[bool], x: T) {
+            for (i, slot) in v.iter_mut().enumerate().skip(from) {
+                if !valid.get(i).copied().unwrap_or(true) {
+                    *slot = x.clone();
+                }
+            }
+        }
+        match self {
+            ColumnData::F64(v) => blank(v, from, valid, f64::NAN),
+            ColumnData::I64(v) => blank(v, from, valid, 0),
+            ColumnData::U64(v) => blank(v, from, valid, 0),
+            ColumnData::Str(v) => blank(v, from, valid, String::new()),
+            ColumnData::Bool(v) => blank(v, from, valid, false),
+        }
+    }
+
     /// Arrow type of the column.
     fn arrow_type(&self) -> DataType {
         match self {
@@ -133,14 +154,25 @@ impl ColumnData {
         }
     }
 
-    /// Arrow array holding a copy of the values.
-    fn to_arrow(&self) -> ArrayRef {
+    /// Arrow array holding a copy of the values, with nulls where `valid` is false.
+    fn to_arrow(&self, valid: Option<&[bool]>) -> ArrayRef {
+        let nulls = valid.map(|v| NullBuffer::from(v.to_vec()));
         match self {
-            ColumnData::F64(v) => Arc::new(Float64Array::from(v.clone())),
-            ColumnData::I64(v) => Arc::new(Int64Array::from(v.clone())),
-            ColumnData::U64(v) => Arc::new(UInt64Array::from(v.clone())),
-            ColumnData::Str(v) => Arc::new(StringArray::from_iter_values(v.iter())),
-            ColumnData::Bool(v) => Arc::new(BooleanArray::from(v.clone())),
+            ColumnData::F64(v) => Arc::new(Float64Array::new(ScalarBuffer::from(v.clone()), nulls)),
+            ColumnData::I64(v) => Arc::new(Int64Array::new(ScalarBuffer::from(v.clone()), nulls)),
+            ColumnData::U64(v) => Arc::new(UInt64Array::new(ScalarBuffer::from(v.clone()), nulls)),
+            ColumnData::Str(v) => match valid {
+                None => Arc::new(StringArray::from_iter_values(v.iter())),
+                Some(ok) => Arc::new(
+                    v.iter()
+                        .zip(ok)
+                        .map(|(s, &ok)| ok.then_some(s.as_str()))
+                        .collect::<StringArray>(),
+                ),
+            },
+            ColumnData::Bool(v) => {
+                Arc::new(BooleanArray::new(BooleanBuffer::from(v.as_slice()), nulls))
+            }
         }
     }
 
@@ -228,8 +260,12 @@ impl From<Vec<bool>> for ColumnData {
 pub struct Column {
     /// Column name (unique within a table).
     pub name: String,
-    /// The values.
+    /// The values (a placeholder where a value is null: NaN, 0, false or "").
     pub data: ColumnData,
+    /// `Some` for a nullable column: which values are present. A value that does not apply
+    /// to a row (a vehicle frequency in a moving-force job, any result of a failed job) is a
+    /// Parquet null, not NaN.
+    pub valid: Option<Vec<bool>>,
 }
 
 /// A tidy table: named columns, all of the same length. The invariant is checked when the
@@ -251,7 +287,32 @@ impl Table {
         self.columns.push(Column {
             name: name.into(),
             data,
+            valid: None,
         });
+    }
+
+    /// Appends a nullable column; `valid[i]` says whether row i has a value.
+    pub fn push_nullable(&mut self, name: impl Into<String>, data: ColumnData, valid: Vec<bool>) {
+        self.columns.push(Column {
+            name: name.into(),
+            data,
+            valid: Some(valid),
+        });
+    }
+
+    /// Appends a nullable float column whose NaN values are nulls.
+    pub fn push_f64_or_null(&mut self, name: impl Into<String>, values: Vec<f64>) {
+        let valid = values.iter().map(|x| !x.is_nan()).collect();
+        self.push_nullable(name, ColumnData::F64(values), valid);
+    }
+
+    /// Which rows of column `name` have a value (`None` if there is no such column; all true
+    /// for a column that is not nullable).
+    pub fn column_valid(&self, name: &str) -> Option<Vec<bool>> {
+        self.columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.valid.clone().unwrap_or_else(|| vec![true; c.data.len()]))
     }
 
     /// Appends a column and returns the table, for chaining.
@@ -294,6 +355,12 @@ impl Table {
                     self.columns.first().map_or("", |f| f.name.as_str())
                 ));
             }
+            if c.valid.as_ref().is_some_and(|v| v.len() != n) {
+                return Err(format!(
+                    "column `{}` has a validity mask of another length",
+                    c.name
+                ));
+            }
         }
         Ok(())
     }
@@ -311,6 +378,7 @@ impl Table {
                 .map(|c| Column {
                     name: c.name.clone(),
                     data: c.data.empty_like(),
+                    valid: c.valid.as_ref().map(|_| Vec::new()),
                 })
                 .collect(),
         };
@@ -328,6 +396,9 @@ impl Table {
                         "concat: part {i}: column `{}` has the wrong type",
                         c.name
                     )));
+                }
+                if let (Some(ov), Some(cv)) = (o.valid.as_mut(), c.valid.as_ref()) {
+                    ov.extend_from_slice(cv);
                 }
             }
         }
@@ -354,6 +425,10 @@ impl Table {
                 .map(|c| Column {
                     name: c.name.clone(),
                     data: c.data.take(idx),
+                    valid: c
+                        .valid
+                        .as_ref()
+                        .map(|v| idx.iter().filter_map(|&i| v.get(i).copied()).collect()),
                 })
                 .collect(),
         }
@@ -377,6 +452,14 @@ fn schema_difference(a: &Table, b: &Table) -> Option<String> {
                 ca.data.type_name()
             ));
         }
+        if ca.valid.is_some() != cb.valid.is_some() {
+            return Some(format!(
+                "column `{}` is {}nullable, expected {}nullable",
+                cb.name,
+                if cb.valid.is_some() { "" } else { "not " },
+                if ca.valid.is_some() { "" } else { "not " }
+            ));
+        }
     }
     if let Some(extra) = b.columns.get(a.columns.len()) {
         return Some(format!("unexpected extra column `{}`", extra.name));
@@ -387,12 +470,12 @@ fn schema_difference(a: &Table, b: &Table) -> Option<String> {
     None
 }
 
-/// Arrow schema of a table (non-nullable fields).
+/// Arrow schema of a table (a field is nullable when its column has a validity mask).
 fn arrow_schema(t: &Table) -> SchemaRef {
     Arc::new(Schema::new(
         t.columns
             .iter()
-            .map(|c| Field::new(c.name.clone(), c.data.arrow_type(), false))
+            .map(|c| Field::new(c.name.clone(), c.data.arrow_type(), c.valid.is_some()))
             .collect::<Vec<_>>(),
     ))
 }
@@ -414,7 +497,11 @@ fn to_batch(path: &Path, schema: &SchemaRef, t: &Table) -> Result<RecordBatch> {
             }
         }
     }
-    let arrays: Vec<ArrayRef> = t.columns.iter().map(|c| c.data.to_arrow()).collect();
+    let arrays: Vec<ArrayRef> = t
+        .columns
+        .iter()
+        .map(|c| c.data.to_arrow(c.valid.as_deref()))
+        .collect();
     RecordBatch::try_new(Arc::clone(schema), arrays)
         .map_err(|e| Error::output(path, format!("cannot build record batch: {e}")))
 }
@@ -473,14 +560,20 @@ impl TempFile {
                 }
                 // A leftover of an earlier process with the same pid: try the next number.
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                Err(e) => return Err(Error::io(&tmp, e)),
+                Err(e) => {
+                    return Err(Error::output(
+                        target,
+                        format!("cannot create a file in {}: {e}", dir.display()),
+                    ))
+                }
             }
         }
     }
 
     /// Fsyncs `file`, closes it and renames the temporary file onto the target.
     fn commit(mut self, file: File) -> Result<()> {
-        file.sync_all().map_err(|e| Error::io(&self.tmp, e))?;
+        file.sync_all()
+            .map_err(|e| Error::output(&self.target, format!("cannot write: {e}")))?;
         drop(file);
         fs::rename(&self.tmp, &self.target).map_err(|e| {
             Error::output(
@@ -632,11 +725,9 @@ fn open_reader(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>> {
         .map_err(|e| Error::output(path, format!("not a readable Parquet file: {e}")))
 }
 
-/// Reads the whole file at `path` (all row groups) and its footer key-value metadata
-/// (without the [`ARROW_SCHEMA_KEY`] entry; a key without value reads as an empty string).
-pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
-    let builder = open_reader(path)?;
-    let metadata: Vec<(String, String)> = builder
+/// The footer key-value metadata of an opened file, without the [`ARROW_SCHEMA_KEY`] entry.
+fn footer_metadata(builder: &ParquetRecordBatchReaderBuilder<File>) -> Vec<(String, String)> {
+    builder
         .metadata()
         .file_metadata()
         .key_value_metadata()
@@ -646,7 +737,19 @@ pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
                 .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
                 .collect()
         })
-        .unwrap_or_default();
+        .unwrap_or_default()
+}
+
+/// The footer key-value metadata of the Parquet file at `path` (reads only the footer).
+pub fn read_metadata(path: &Path) -> Result<Vec<(String, String)>> {
+    Ok(footer_metadata(&open_reader(path)?))
+}
+
+/// Reads the whole file at `path` (all row groups) and its footer key-value metadata
+/// (without the [`ARROW_SCHEMA_KEY`] entry; a key without value reads as an empty string).
+pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
+    let builder = open_reader(path)?;
+    let metadata = footer_metadata(&builder);
     let mut table = Table::new();
     for f in builder.schema().fields() {
         let data = ColumnData::empty_for(f.data_type()).ok_or_else(|| {
@@ -659,7 +762,11 @@ pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
                 ),
             )
         })?;
-        table.push(f.name().clone(), data);
+        if f.is_nullable() {
+            table.push_nullable(f.name().clone(), data, Vec::new());
+        } else {
+            table.push(f.name().clone(), data);
+        }
     }
     let reader = builder
         .build()
@@ -667,17 +774,26 @@ pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
     for batch in reader {
         let batch = batch.map_err(|e| Error::output(path, format!("cannot read: {e}")))?;
         for (c, a) in table.columns.iter_mut().zip(batch.columns()) {
-            if a.null_count() > 0 {
-                return Err(Error::output(
-                    path,
-                    format!("column `{}` contains nulls", c.name),
-                ));
+            let before = c.data.len();
+            match c.valid.as_mut() {
+                Some(valid) => valid.extend((0..a.len()).map(|i| a.is_valid(i))),
+                None if a.null_count() > 0 => {
+                    return Err(Error::output(
+                        path,
+                        format!("column `{}` contains nulls", c.name),
+                    ))
+                }
+                None => {}
             }
             if !c.data.extend_from_arrow(a.as_ref()) {
                 return Err(Error::output(
                     path,
                     format!("column `{}` has unexpected type {}", c.name, a.data_type()),
                 ));
+            }
+            // The values under nulls are unspecified in Arrow: make them the placeholders.
+            if let Some(valid) = &c.valid {
+                c.data.blank_nulls(before, valid);
             }
         }
     }
@@ -702,7 +818,8 @@ pub fn write_json_atomic(path: &Path, value: &serde_json::Value) -> Result<()> {
         .map_err(|e| Error::output(path, format!("cannot serialize JSON: {e}")))?;
     text.push(b'\n');
     let (temp, mut file) = TempFile::create(path)?;
-    file.write_all(&text).map_err(|e| Error::io(&temp.tmp, e))?;
+    file.write_all(&text)
+        .map_err(|e| Error::output(&temp.target, format!("cannot write: {e}")))?;
     temp.commit(file)
 }
 

@@ -1766,7 +1766,7 @@ fn sec43(cx: &mut Ctx<'_>) -> Result<()> {
                     format!(
                         "{}: {}",
                         r.0,
-                        if k % 2 == 0 {
+                        if k.is_multiple_of(2) {
                             format!("{v:.3e}")
                         } else {
                             format!("{v:.3}")

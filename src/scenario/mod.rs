@@ -5,6 +5,8 @@
 //! `sweeps/README.md`. Every error names the file (or `--set`), the dotted key, the value
 //! and what was expected.
 
+pub mod limits;
+pub mod ranges;
 pub mod reader;
 
 pub use reader::{Doc, SectionReader};
@@ -31,12 +33,9 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
         )
     })?;
     let spans = match layout {
-        Layout::Simple => r.usize_or("spans", 1)?,
-        _ => r.usize_req("spans")?,
+        Layout::Simple => r.ranged_count_or("spans", 1)?,
+        _ => r.ranged_count("spans")?,
     };
-    if spans == 0 {
-        return Err(r.err("spans", spans, "a whole number of spans >= 1"));
-    }
     if layout == Layout::Simple && spans != 1 {
         return Err(r.err(
             "spans",
@@ -44,22 +43,9 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
             "1 for layout = \"simple\" (use layout = \"multi-unit\" or \"continuous\" for more spans)",
         ));
     }
-    let span_length = r.positive("span_length_m")?;
-    let radius = match r.raw("radius_m") {
-        None => return Err(r.missing("radius_m", "a radius in m, or \"straight\"")),
-        Some(toml::Value::String(s)) if s == "straight" => None,
-        Some(v) => {
-            let x = r.positive("radius_m").map_err(|_| {
-                r.err(
-                    "radius_m",
-                    v,
-                    "a positive finite radius in m, or \"straight\"",
-                )
-            })?;
-            Some(x)
-        }
-    };
-    let e = r.positive("youngs_modulus_pa")?;
+    let span_length = r.ranged("span_length_m")?;
+    let radius = plan_radius(&r, spans, span_length)?;
+    let e = r.ranged("youngs_modulus_pa")?;
     let g = match (r.raw("shear_modulus_pa"), r.raw("poisson_ratio")) {
         (Some(_), Some(_)) => {
             return Err(r.err(
@@ -68,31 +54,16 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
                 "either shear_modulus_pa or poisson_ratio, not both",
             ))
         }
-        (Some(_), None) => r.positive("shear_modulus_pa")?,
-        (None, _) => {
-            let nu = r.f64_or("poisson_ratio", 0.2)?;
-            if !(nu > -1.0 && nu < 0.5) {
-                return Err(r.err("poisson_ratio", nu, "a Poisson ratio in (-1, 0.5)"));
-            }
-            e / (2.0 * (1.0 + nu))
-        }
+        (Some(_), None) => r.ranged("shear_modulus_pa")?,
+        (None, _) => e / (2.0 * (1.0 + r.ranged_or("poisson_ratio", 0.2)?)),
     };
-    let m = r.positive("mass_per_length_kg_m")?;
-    let area = match r.raw("area_m2") {
-        Some(_) => r.positive("area_m2")?,
-        None => m / 2500.0,
-    };
-    let i_vertical = r.positive("i_vertical_m4")?;
-    let i_lateral = r.positive("i_lateral_m4")?;
-    let torsion_constant = r.positive("torsion_constant_m4")?;
-    let torsional_mass = match r.raw("torsional_mass_kg_m") {
-        Some(_) => r.positive("torsional_mass_kg_m")?,
-        None => m * (i_vertical + i_lateral) / area,
-    };
-    let damping_ratio = r.f64_or("damping_ratio", 0.02)?;
-    if !(0.0..1.0).contains(&damping_ratio) {
-        return Err(r.err("damping_ratio", damping_ratio, "a ratio in [0, 1)"));
-    }
+    let m = r.ranged("mass_per_length_kg_m")?;
+    let area = r.ranged_or("area_m2", m / 2500.0)?;
+    let i_vertical = r.ranged("i_vertical_m4")?;
+    let i_lateral = r.ranged("i_lateral_m4")?;
+    let torsion_constant = r.ranged("torsion_constant_m4")?;
+    let torsional_mass = r.ranged_or("torsional_mass_kg_m", m * (i_vertical + i_lateral) / area)?;
+    let damping_ratio = r.ranged_or("damping_ratio", 0.02)?;
     let supports_name = r.string_or("supports", "hinged")?;
     let supports = Supports::from_name(&supports_name)
         .ok_or_else(|| r.err("supports", &supports_name, "one of hinged, free-mid"))?;
@@ -105,19 +76,22 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
         ));
     }
     let default_elements = ((span_length / 2.0).ceil() as usize).max(4);
-    let elements_per_span = r.usize_or("elements_per_span", default_elements)?;
-    if elements_per_span == 0 {
-        return Err(r.err("elements_per_span", 0, "at least 1 element per span"));
-    }
-    if elements_per_span > 10_000 {
+    let elements_per_span = r.ranged_count_or("elements_per_span", default_elements)?;
+    if spans * elements_per_span > limits::MAX_ELEMENTS {
         return Err(r.err(
             "elements_per_span",
             elements_per_span,
-            "at most 10000 elements per span",
+            &format!(
+                "at most {} frame elements in the whole deck (spans x elements_per_span = {} x \
+                 {elements_per_span} = {})",
+                limits::MAX_ELEMENTS,
+                spans,
+                spans * elements_per_span
+            ),
         ));
     }
-    let track_eccentricity = r.f64_or("track_eccentricity_m", 0.0)?;
-    let rail_height = r.f64_or("rail_height_m", 1.64)?;
+    let track_eccentricity = r.ranged_or("track_eccentricity_m", 0.0)?;
+    let rail_height = r.ranged_or("rail_height_m", 1.64)?;
     let track_name = r.string_or("track", "ballasted")?;
     let track = TrackType::from_name(&track_name)
         .ok_or_else(|| r.err("track", &track_name, "one of ballasted, direct-fastening"))?;
@@ -142,6 +116,52 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
         rail_height,
         track,
     })
+}
+
+/// The plan radius (`bridge.radius_m`): a number in its range, or `"straight"`. Each span's
+/// arc must stay a small angle (the deck is meshed with straight chords and read as a beam
+/// along the curve), and the whole deck may turn at most half a circle.
+fn plan_radius(r: &SectionReader<'_>, spans: usize, span_length: f64) -> Result<Option<f64>> {
+    let radius = match r.raw("radius_m") {
+        None => return Err(r.missing("radius_m", "a radius in m (100 to 1e6), or \"straight\"")),
+        Some(toml::Value::String(s)) if s == "straight" => return Ok(None),
+        Some(toml::Value::String(s)) => {
+            return Err(r.err(
+                "radius_m",
+                format!("\"{s}\""),
+                "a radius in m (100 to 1e6), or \"straight\"",
+            ))
+        }
+        Some(v) => r
+            .ranged("radius_m")
+            .map_err(|_| r.err("radius_m", v, "a radius in m (100 to 1e6), or \"straight\""))?,
+    };
+    let span_angle = span_length / radius;
+    if span_angle > limits::MAX_SPAN_ANGLE_RAD {
+        return Err(r.err(
+            "radius_m",
+            radius,
+            &format!(
+                "a radius of at least {:.1} m for span_length_m = {span_length} m (each span's \
+                 arc at most {} rad)",
+                span_length / limits::MAX_SPAN_ANGLE_RAD,
+                limits::MAX_SPAN_ANGLE_RAD
+            ),
+        ));
+    }
+    let deck_angle = spans as f64 * span_angle;
+    if deck_angle > limits::MAX_DECK_ANGLE_RAD {
+        return Err(r.err(
+            "radius_m",
+            radius,
+            &format!(
+                "a radius of at least {:.1} m for {spans} spans of {span_length} m (the whole \
+                 deck turns at most pi rad, half a circle; here {deck_angle:.2} rad)",
+                spans as f64 * span_length / limits::MAX_DECK_ANGLE_RAD
+            ),
+        ));
+    }
+    Ok(Some(radius))
 }
 
 /// Check that the document has no unknown top-level tables.
@@ -213,13 +233,7 @@ pub fn train_spec(doc: &Doc) -> Result<Option<TrainSpec>> {
     if !r.present() {
         return Ok(None);
     }
-    let speed_kmh = match r.raw("speed_kmh") {
-        None => return Err(r.missing("speed_kmh", "a positive speed in km/h")),
-        Some(_) => r.positive("speed_kmh")?,
-    };
-    if speed_kmh > 1000.0 {
-        return Err(r.err("speed_kmh", speed_kmh, "a speed of at most 1000 km/h"));
-    }
+    let speed_kmh = r.ranged("speed_kmh")?;
     let speed = crate::units::kmh_to_ms(speed_kmh);
     if let Some(name) = r.string_opt("hslm")? {
         let h = hslm(&name)
@@ -253,19 +267,16 @@ pub fn train_spec(doc: &Doc) -> Result<Option<TrainSpec>> {
             hslm: Some(h.name.to_string()),
         }));
     }
-    let cars = r.usize_or("cars", 10)?;
-    if cars == 0 || cars > 100 {
-        return Err(r.err("cars", cars, "a number of cars from 1 to 100"));
-    }
-    let car_length = r.positive("car_length_m")?;
+    let cars = r.ranged_count_or("cars", 10)?;
+    let car_length = r.ranged("car_length_m")?;
     let layout_name = r.string_or("axle_layout", "bogies")?;
     let axle_layout = match layout_name.as_str() {
         "bogies" => AxleLayout::Bogies,
         "single" => AxleLayout::Single,
         _ => return Err(r.err("axle_layout", &layout_name, "one of bogies, single")),
     };
-    let bogie_spacing = r.positive_or("bogie_spacing_m", 17.375_f64.min(0.7 * car_length))?;
-    let wheelbase = r.positive_or("wheelbase_m", 2.5_f64.min(0.1 * car_length))?;
+    let bogie_spacing = r.ranged_or("bogie_spacing_m", 17.375_f64.min(0.7 * car_length))?;
+    let wheelbase = r.ranged_or("wheelbase_m", 2.5_f64.min(0.1 * car_length))?;
     if axle_layout == AxleLayout::Bogies && bogie_spacing + wheelbase >= car_length {
         return Err(r.err(
             "bogie_spacing_m",
@@ -284,8 +295,8 @@ pub fn train_spec(doc: &Doc) -> Result<Option<TrainSpec>> {
                 "either axle_load_kn or vehicle_mass_kg, not both",
             ))
         }
-        (Some(_), None) => 1000.0 * r.positive("axle_load_kn")?,
-        (None, Some(_)) => r.positive("vehicle_mass_kg")? * crate::units::G / 4.0,
+        (Some(_), None) => 1000.0 * r.ranged("axle_load_kn")?,
+        (None, Some(_)) => r.ranged("vehicle_mass_kg")? * crate::units::G / 4.0,
         // ICE trailer of physics.md §2.2: 44 t car body, 2 x 2.4 t bogies, 4 x 2.4 t wheelsets.
         (None, None) => 58_400.0 * crate::units::G / 4.0,
     };
@@ -319,24 +330,14 @@ pub fn solver_spec(doc: &Doc) -> Result<SolverSpec> {
     let form_name = r.string_or("bridge_form", "modal")?;
     let form = BridgeForm::from_name(&form_name)
         .ok_or_else(|| r.err("bridge_form", &form_name, "one of modal, fe"))?;
-    let dt = r.positive_or("dt_s", d.dt)?;
-    if dt > 0.1 {
-        return Err(r.err("dt_s", dt, "a time step of at most 0.1 s"));
-    }
-    let gamma = r.f64_or("newmark_gamma", d.gamma)?;
-    let beta = r.f64_or("newmark_beta", d.beta)?;
-    if !(gamma >= 0.5) {
-        return Err(r.err(
-            "newmark_gamma",
-            gamma,
-            "gamma >= 0.5 (unconditionally stable Newmark; average acceleration: 0.5)",
-        ));
-    }
+    let dt = r.ranged_or("dt_s", d.dt)?;
+    let gamma = r.ranged_or("newmark_gamma", d.gamma)?;
+    let beta = r.ranged_or("newmark_beta", d.beta)?;
     if let Err(e) = Newmark::new(dt, gamma, beta) {
         return Err(r.err("newmark_beta", beta, &e.to_string()));
     }
-    let modal_cutoff_hz = r.positive_or("modal_cutoff_hz", d.modal_cutoff_hz)?;
-    let free_vibration = r.non_negative_or("free_vibration_s", d.free_vibration)?;
+    let modal_cutoff_hz = r.ranged_or("modal_cutoff_hz", d.modal_cutoff_hz)?;
+    let free_vibration = r.ranged_or("free_vibration_s", d.free_vibration)?;
     let static_correction = r.bool_or("static_correction", d.static_correction)?;
     r.finish()?;
     Ok(SolverSpec {
@@ -367,7 +368,7 @@ pub fn vehicle_spec(doc: &Doc, train: &TrainSpec) -> Result<VehicleSpec> {
         }
     };
     let params_name = v.string_or("params", "ice-trailer")?;
-    let damping_scale = v.non_negative_or("damping_scale", 1.0)?;
+    let damping_scale = v.ranged_or("damping_scale", 1.0)?;
     v.finish()?;
     let params = if model == VehicleModel::MovingForce {
         None
@@ -434,6 +435,13 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
         None => (0..bridge.spans)
             .map(|k| (k as f64 + 0.5) * bridge.span_length)
             .collect(),
+        Some(toml::Value::Array(a)) if a.len() > limits::MAX_OBSERVE_POINTS => {
+            return Err(o.err(
+                "observe_m",
+                format!("[{} positions]", a.len()),
+                &format!("at most {} observation points", limits::MAX_OBSERVE_POINTS),
+            ))
+        }
         Some(toml::Value::Array(a)) if !a.is_empty() => {
             let mut xs = Vec::with_capacity(a.len());
             for item in a {
@@ -460,12 +468,14 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
     };
     let history = o.bool_or("history", false)?;
     o.finish()?;
-    Ok(Scenario {
+    let sc = Scenario {
         bridge,
         train,
         vehicle,
         solver,
         observe,
         history,
-    })
+    };
+    limits::check_job_size(&sc, doc.file())?;
+    Ok(sc)
 }

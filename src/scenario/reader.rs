@@ -1,5 +1,6 @@
 //! A TOML document with `--set` overrides and typed, validated access to its tables.
 
+use super::ranges::{range_of, KeyRange};
 use crate::error::{Error, Result};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, BTreeSet};
@@ -258,6 +259,72 @@ impl SectionReader<'_> {
                 }
             }
         }
+    }
+
+    /// The documented range of key `k` of this table (see [`super::ranges`]).
+    fn range(&self, k: &str) -> Result<&'static KeyRange> {
+        let key = self.key(k);
+        range_of(&key)
+            .ok_or_else(|| Error::Invalid(format!("internal: key `{key}` has no documented range")))
+    }
+
+    fn as_ranged(&self, k: &str, v: &toml::Value) -> Result<f64> {
+        let range = self.range(k)?;
+        let x = self.as_f64(k, v, &range.expected())?;
+        if range.contains(x) {
+            Ok(x)
+        } else {
+            Err(self.err(k, v, &range.expected()))
+        }
+    }
+
+    /// Required number within its documented range.
+    pub fn ranged(&self, k: &str) -> Result<f64> {
+        match self.raw(k) {
+            None => Err(self.missing(k, &self.range(k)?.expected())),
+            Some(v) => self.as_ranged(k, v),
+        }
+    }
+
+    /// Optional number within its documented range, with a default.
+    pub fn ranged_or(&self, k: &str, default: f64) -> Result<f64> {
+        match self.raw(k) {
+            None => Ok(default),
+            Some(v) => self.as_ranged(k, v),
+        }
+    }
+
+    /// Optional whole number within its documented range, with a default.
+    pub fn ranged_count_or(&self, k: &str, default: usize) -> Result<usize> {
+        let Some(v) = self.raw(k) else {
+            return Ok(default);
+        };
+        let range = self.range(k)?;
+        let expected = format!(
+            "a whole number from {} to {}",
+            super::ranges::short(range.min),
+            super::ranges::short(range.max)
+        );
+        match v {
+            toml::Value::Integer(i) if range.contains(*i as f64) => Ok(*i as usize),
+            _ => Err(self.err(k, v, &expected)),
+        }
+    }
+
+    /// Required whole number within its documented range.
+    pub fn ranged_count(&self, k: &str) -> Result<usize> {
+        if self.raw(k).is_none() {
+            let range = self.range(k)?;
+            return Err(self.missing(
+                k,
+                &format!(
+                    "a whole number from {} to {}",
+                    super::ranges::short(range.min),
+                    super::ranges::short(range.max)
+                ),
+            ));
+        }
+        self.ranged_count_or(k, 0)
     }
 
     fn as_usize(&self, k: &str, v: &toml::Value) -> Result<usize> {

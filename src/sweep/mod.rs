@@ -3,14 +3,21 @@
 //!
 //! * [`spec`]: the `[sweep]` table and `--axis` options: ranges, lists, zipped axes, S^B speeds.
 //! * [`plan`]: deterministic expansion, stable job ids, grouping by distinct bridge.
-//! * [`runner`]: the rayon runner with chunked atomic part files, resume, shards and merge.
+//! * [`runner`]: the rayon runner with chunked atomic part files, resume and shards.
+//! * [`tables`]: the rows of the jobs, bridge, vehicles, timings and history tables.
+//! * [`folder`]: the output folder's names, ownership marks, checksums and lock.
+//! * [`resume`]: what a run finds in its folder: complete chunks, damaged parts, leftovers.
+//! * [`merge`]: shards into the tables of an unsharded run.
 
+pub mod folder;
+pub mod merge;
 pub mod plan;
+mod resume;
 pub mod runner;
 pub mod spec;
+pub mod tables;
 
+pub use merge::merge;
 pub use plan::{Job, Plan};
-pub use runner::{
-    clear_sweep_outputs, holds_other_sweep, merge, run, Progress, RunOptions, RunSummary,
-};
+pub use runner::{clear_sweep_outputs, holds_other_sweep, run, Progress, RunOptions, RunSummary};
 pub use spec::{Axis, SweepSpec};

@@ -4,7 +4,7 @@
 
 use super::spec::{SweepSpec, S_B_KEY};
 use crate::error::{Error, Result};
-use crate::scenario::{self, Doc, Scenario};
+use crate::scenario::{self, limits, Doc, Scenario};
 use crate::simulation;
 use crate::solver::PreparedBridge;
 use std::collections::HashMap;
@@ -63,6 +63,18 @@ impl Plan {
     /// values become jobs that fail with a message.
     pub fn build(spec: SweepSpec, force: bool) -> Result<Self> {
         let n = spec.job_count();
+        if n > limits::MAX_PLAN_JOBS {
+            return Err(Error::input(
+                spec.base.file(),
+                "sweep.axis",
+                format!("{n} jobs (the product of the axis lengths)"),
+                format!(
+                    "at most {} jobs in one plan, even with --force: split the sweep into \
+                     several files",
+                    limits::MAX_PLAN_JOBS
+                ),
+            ));
+        }
         if n > spec.max_jobs && !force {
             return Err(Error::input(
                 spec.base.file(),
@@ -288,7 +300,17 @@ fn set_speed_from_s_b(sc: &mut Scenario, s_b: f64, group: &BridgeGroup) -> Resul
         ));
     }
     sc.train.speed = s_b * pb.f_vertical_hz * sc.bridge.span_length;
-    Ok(())
+    let kmh = crate::units::ms_to_kmh(sc.train.speed);
+    if let Some(range) = scenario::ranges::range_of("train.speed_kmh") {
+        if !range.contains(kmh) {
+            return Err(Error::Invalid(format!(
+                "train.s_b = {s_b} gives {kmh:.1} km/h on this bridge (f = {:.4} Hz, L = {} m): \
+                 expected a speed from {} to {} km/h",
+                pb.f_vertical_hz, sc.bridge.span_length, range.min, range.max
+            )));
+        }
+    }
+    limits::check_job_size(sc, S_B_KEY)
 }
 
 /// Apply assignments to a document; returns the S^B value if the special key is among them.
@@ -301,8 +323,15 @@ fn apply(doc: &mut Doc, assignments: &[(String, toml::Value, String)]) -> Result
                 toml::Value::Integer(i) => *i as f64,
                 _ => f64::NAN,
             };
-            if !(x > 0.0 && x.is_finite()) {
-                return Err(Error::input(src.clone(), k, v, "a positive S^B = v/(f L)"));
+            let range = scenario::ranges::range_of(S_B_KEY);
+            if !range.is_some_and(|r| r.contains(x)) {
+                let expected = range.map_or(String::new(), |r| r.expected());
+                return Err(Error::input(
+                    src.clone(),
+                    k,
+                    v,
+                    format!("S^B = v/(f L): {expected}"),
+                ));
             }
             s_b = Some(x);
             if doc.get("train.speed_kmh").is_none() {

@@ -25,7 +25,7 @@
 
 use crate::error::{Error, Result};
 use crate::scenario::reader::parse_value;
-use crate::scenario::{Doc, TABLES};
+use crate::scenario::{limits, Doc, TABLES};
 
 /// Key that sets the speed through S^B on the first vertical mode.
 pub const S_B_KEY: &str = "train.s_b";
@@ -66,8 +66,8 @@ pub struct SweepSpec {
 
 /// Default plan limit.
 pub const DEFAULT_MAX_JOBS: usize = 1_000_000;
-/// Largest number of points a single range may expand to.
-const MAX_RANGE_POINTS: f64 = 10_000_000.0;
+/// Largest number of points a single axis may have.
+const MAX_RANGE_POINTS: usize = limits::MAX_AXIS_POINTS;
 
 fn num(v: &toml::Value) -> Option<f64> {
     match v {
@@ -92,13 +92,20 @@ impl SweepSpec {
             for (k, v) in &t {
                 match k.as_str() {
                     "max_jobs" => match v {
-                        toml::Value::Integer(i) if *i > 0 => max_jobs = *i as usize,
+                        toml::Value::Integer(i)
+                            if *i > 0 && *i as u64 <= limits::MAX_PLAN_JOBS as u64 =>
+                        {
+                            max_jobs = *i as usize
+                        }
                         _ => {
                             return Err(Error::input(
                                 &file,
                                 "sweep.max_jobs",
                                 v,
-                                "a positive whole number",
+                                format!(
+                                    "a whole number of jobs from 1 to {}",
+                                    limits::MAX_PLAN_JOBS
+                                ),
                             ))
                         }
                     },
@@ -308,6 +315,14 @@ fn parse_axis(file: &str, origin: &str, v: &toml::Value) -> Result<Axis> {
                 "a non-empty list",
             ));
         }
+        if list.len() > MAX_RANGE_POINTS {
+            return Err(Error::input(
+                file,
+                format!("{origin}.values"),
+                format!("[{} values]", list.len()),
+                format!("at most {MAX_RANGE_POINTS} values on one axis"),
+            ));
+        }
         for x in list {
             if x.is_table() || x.is_array() {
                 return Err(Error::input(
@@ -348,13 +363,15 @@ fn parse_axis(file: &str, origin: &str, v: &toml::Value) -> Result<Axis> {
         let step = get("step")?;
         let count = match t.get("count") {
             None => None,
-            Some(toml::Value::Integer(c)) if *c >= 1 => Some(*c as usize),
+            Some(toml::Value::Integer(c)) if *c >= 1 && *c as u64 <= MAX_RANGE_POINTS as u64 => {
+                Some(*c as usize)
+            }
             Some(x) => {
                 return Err(Error::input(
                     file,
                     format!("{origin}.count"),
                     x,
-                    "a whole number of points >= 1",
+                    format!("a whole number of points from 1 to {MAX_RANGE_POINTS}"),
                 ))
             }
         };
@@ -414,12 +431,15 @@ fn range_values(
                 ));
             }
             let n = ((to - from) / h + 1e-9).floor() + 1.0;
-            if n > MAX_RANGE_POINTS {
+            if !(n <= MAX_RANGE_POINTS as f64) {
                 return Err(Error::input(
                     file,
                     format!("{origin}.step"),
                     h,
-                    format!("a step giving at most {MAX_RANGE_POINTS} points"),
+                    format!(
+                        "a step giving at most {MAX_RANGE_POINTS} points ({from} to {to} by {h} \
+                         gives {n:.0})"
+                    ),
                 ));
             }
             (0..n as usize).map(|i| from + i as f64 * h).collect()
@@ -483,6 +503,14 @@ pub fn parse_cli_axis(text: &str) -> Result<Axis> {
             .collect();
         if vals.is_empty() {
             return Err(Error::input("--axis", &key, rhs, "a non-empty list a,b,c"));
+        }
+        if vals.len() > MAX_RANGE_POINTS {
+            return Err(Error::input(
+                "--axis",
+                &key,
+                format!("[{} values]", vals.len()),
+                format!("at most {MAX_RANGE_POINTS} values on one axis"),
+            ));
         }
         vals
     };

@@ -38,7 +38,7 @@
 //! was expected.
 
 use crate::error::{Error, Result};
-use crate::scenario::{Doc, SectionReader};
+use crate::scenario::Doc;
 use crate::units::G;
 use std::path::Path;
 
@@ -169,13 +169,6 @@ pub const TABLES: [&str; 6] = [
     "geometry",
 ];
 
-/// Largest accepted suspension half-span b_1, b_2 (a generous bound above any loading gauge), m.
-pub const MAX_HALF_SPAN: f64 = 2.5;
-/// Accepted range of the contact half distance b (metre gauge to broad gauge, with margin), m.
-pub const CONTACT_HALF_DISTANCE_RANGE: (f64, f64) = (0.4, 1.0);
-/// Largest accepted wheel radius, m.
-pub const MAX_WHEEL_RADIUS: f64 = 1.0;
-
 /// One vehicle: car body, two bogies, four wheelsets, and the suspensions between them (SI).
 ///
 /// Spring and damper constants are per side: one element per side per axle box (primary) and
@@ -252,16 +245,6 @@ pub struct VehicleParams {
     pub d_v: f64,
 }
 
-/// Required number >= 0.
-fn non_negative_req(r: &SectionReader<'_>, k: &str) -> Result<f64> {
-    let x = r.f64_req(k)?;
-    if x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(r.err(k, x, "a finite number >= 0"))
-    }
-}
-
 impl VehicleParams {
     /// Read and validate a vehicle file.
     pub fn from_toml_file(path: impl AsRef<Path>) -> Result<Self> {
@@ -310,54 +293,54 @@ impl VehicleParams {
         }
 
         let car = doc.section("car_body")?;
-        let m_c = car.positive("mass_kg")?;
-        let i_cx = car.positive("roll_inertia_kg_m2")?;
-        let i_cy = car.positive("pitch_inertia_kg_m2")?;
-        let i_cz = car.positive("yaw_inertia_kg_m2")?;
+        let m_c = car.ranged("mass_kg")?;
+        let i_cx = car.ranged("roll_inertia_kg_m2")?;
+        let i_cy = car.ranged("pitch_inertia_kg_m2")?;
+        let i_cz = car.ranged("yaw_inertia_kg_m2")?;
         car.finish()?;
 
         let bogie = doc.section("bogie")?;
-        let m_t = bogie.positive("mass_kg")?;
-        let i_tx = bogie.positive("roll_inertia_kg_m2")?;
-        let i_ty = bogie.positive("pitch_inertia_kg_m2")?;
-        let i_tz = bogie.positive("yaw_inertia_kg_m2")?;
+        let m_t = bogie.ranged("mass_kg")?;
+        let i_tx = bogie.ranged("roll_inertia_kg_m2")?;
+        let i_ty = bogie.ranged("pitch_inertia_kg_m2")?;
+        let i_tz = bogie.ranged("yaw_inertia_kg_m2")?;
         bogie.finish()?;
 
         let ws = doc.section("wheelset")?;
-        let m_w = ws.positive("mass_kg")?;
-        let i_wx = ws.positive("roll_inertia_kg_m2")?;
-        let i_wz = ws.positive("yaw_inertia_kg_m2")?;
+        let m_w = ws.ranged("mass_kg")?;
+        let i_wx = ws.ranged("roll_inertia_kg_m2")?;
+        let i_wz = ws.ranged("yaw_inertia_kg_m2")?;
         ws.finish()?;
 
         let p = doc.section("primary")?;
-        let k_px = p.positive("kx_n_m")?;
-        let k_py = p.positive("ky_n_m")?;
-        let k_pz = p.positive("kz_n_m")?;
-        let c_px = non_negative_req(&p, "cx_n_s_m")?;
-        let c_py = non_negative_req(&p, "cy_n_s_m")?;
-        let c_pz = non_negative_req(&p, "cz_n_s_m")?;
+        let k_px = p.ranged("kx_n_m")?;
+        let k_py = p.ranged("ky_n_m")?;
+        let k_pz = p.ranged("kz_n_m")?;
+        let c_px = p.ranged("cx_n_s_m")?;
+        let c_py = p.ranged("cy_n_s_m")?;
+        let c_pz = p.ranged("cz_n_s_m")?;
         p.finish()?;
 
         let s = doc.section("secondary")?;
-        let k_sx = s.positive("kx_n_m")?;
-        let k_sy = s.positive("ky_n_m")?;
-        let k_sz = s.positive("kz_n_m")?;
-        let c_sx = non_negative_req(&s, "cx_n_s_m")?;
-        let c_sy = non_negative_req(&s, "cy_n_s_m")?;
-        let c_sz = non_negative_req(&s, "cz_n_s_m")?;
+        let k_sx = s.ranged("kx_n_m")?;
+        let k_sy = s.ranged("ky_n_m")?;
+        let k_sz = s.ranged("kz_n_m")?;
+        let c_sx = s.ranged("cx_n_s_m")?;
+        let c_sy = s.ranged("cy_n_s_m")?;
+        let c_sz = s.ranged("cz_n_s_m")?;
         s.finish()?;
 
         let g = doc.section("geometry")?;
-        let l_c = g.positive("half_bogie_spacing_m")?;
-        let l_t = g.positive("half_wheelbase_m")?;
-        let b_1 = g.positive("primary_half_span_m")?;
-        let b_2 = g.positive("secondary_half_span_m")?;
-        let h_1 = g.f64_req("h1_car_cg_above_secondary_m")?;
-        let h_2 = g.f64_req("h2_secondary_above_bogie_cg_m")?;
-        let h_3 = g.f64_req("h3_bogie_cg_above_wheelset_m")?;
-        let b = g.positive("contact_half_distance_m")?;
-        let r_0 = g.positive("wheel_radius_m")?;
-        let d_v = g.positive("car_length_m")?;
+        let l_c = g.ranged("half_bogie_spacing_m")?;
+        let l_t = g.ranged("half_wheelbase_m")?;
+        let b_1 = g.ranged("primary_half_span_m")?;
+        let b_2 = g.ranged("secondary_half_span_m")?;
+        let h_1 = g.ranged("h1_car_cg_above_secondary_m")?;
+        let h_2 = g.ranged("h2_secondary_above_bogie_cg_m")?;
+        let h_3 = g.ranged("h3_bogie_cg_above_wheelset_m")?;
+        let b = g.ranged("contact_half_distance_m")?;
+        let r_0 = g.ranged("wheel_radius_m")?;
+        let d_v = g.ranged("car_length_m")?;
         g.finish()?;
 
         // Geometry that fits together.
@@ -379,28 +362,6 @@ impl VehicleParams {
                 ),
             ));
         }
-        for (key, v) in [("primary_half_span_m", b_1), ("secondary_half_span_m", b_2)] {
-            if v > MAX_HALF_SPAN {
-                return Err(g.err(key, v, &format!("a lateral half-span <= {MAX_HALF_SPAN} m")));
-            }
-        }
-        let (b_lo, b_hi) = CONTACT_HALF_DISTANCE_RANGE;
-        if !(b >= b_lo && b <= b_hi) {
-            return Err(g.err(
-                "contact_half_distance_m",
-                b,
-                &format!(
-                    "a contact half distance in [{b_lo}, {b_hi}] m (0.75 m for standard gauge)"
-                ),
-            ));
-        }
-        if r_0 > MAX_WHEEL_RADIUS {
-            return Err(g.err(
-                "wheel_radius_m",
-                r_0,
-                &format!("a wheel radius <= {MAX_WHEEL_RADIUS} m"),
-            ));
-        }
         if !(r_0 + h_3 > 0.0) {
             return Err(g.err(
                 "h3_bogie_cg_above_wheelset_m",
@@ -411,21 +372,6 @@ impl VehicleParams {
                 ),
             ));
         }
-        if !(h_2 >= 0.0) {
-            return Err(g.err(
-                "h2_secondary_above_bogie_cg_m",
-                h_2,
-                "a secondary suspension at or above the bogie CG (>= 0 m)",
-            ));
-        }
-        if !(h_1 > 0.0) {
-            return Err(g.err(
-                "h1_car_cg_above_secondary_m",
-                h_1,
-                "a car body CG above the secondary suspension (> 0 m)",
-            ));
-        }
-
         Ok(Self {
             name,
             m_c,
