@@ -58,6 +58,17 @@ pub enum Error {
     Invalid(String),
 }
 
+/// A number written out in hundreds of digits (`1e300` as Rust and TOML display it) in
+/// exponent form, so that a message stays one readable line; anything else unchanged.
+fn compact_number(text: String) -> String {
+    if text.len() > 24 {
+        if let Ok(x) = text.parse::<f64>() {
+            return format!("{x:e}");
+        }
+    }
+    text
+}
+
 /// Crate-wide result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -72,7 +83,7 @@ impl Error {
         Error::Input {
             file: file.into(),
             key: key.into(),
-            value: value.to_string(),
+            value: compact_number(value.to_string()),
             expected: expected.into(),
         }
     }

@@ -234,7 +234,12 @@ fn car_outcome(planner: &mut FftPlanner<f64>, k: usize, r: &CarRecord, dt: f64) 
         max_wheel_load_n: r.max_wheel_load,
         min_wheel_load_n: r.min_wheel_load,
         static_wheel_load_n: p0,
-        derailment_coefficient: r.max_derailment,
+        // A lifted wheel makes Q/P unbounded: no value (null), the unloading rate says >= 1.
+        derailment_coefficient: if r.wheel_lift_off {
+            f64::NAN
+        } else {
+            r.max_derailment
+        },
         wheel_unloading_rate: if p0 > 0.0 {
             (p0 - r.min_wheel_load) / p0
         } else {
@@ -264,7 +269,7 @@ pub fn simulate_recorded(
     history: Option<&mut ObsHistory>,
     vehicles: Option<&mut VehicleHistory>,
 ) -> Result<JobOutcome> {
-    check_job_size(sc, "scenario")?;
+    check_job_size(sc, "scenario", "scenario")?;
     let newmark = Newmark::new(sc.solver.dt, sc.solver.gamma, sc.solver.beta)?;
     let train = &sc.train;
     let v = train.speed;

@@ -1,4 +1,5 @@
-//! The tables read by pyarrow: schema (names, types, non-nullable), row counts, row groups,
+//! The tables read by pyarrow: schema (names, types, which columns are nullable), nulls where a
+//! value does not apply (the vehicle columns of a moving-force job), row counts, row groups,
 //! footer key-value metadata and values of a small sweep (tests/fixtures/sec41_small.toml:
 //! 2 radii x 11 speeds, one midspan observation point).
 //!
@@ -48,6 +49,12 @@ schemas = {
                                     "sperling_lateral"]],
     "timings": [("job_index", u64), ("job_id", s), ("wall_time_s", f64)],
 }
+# Identity and axis columns are never null; results may be (a failed job, a value that does
+# not apply); moving forces have no vehicle frequencies, S^V or constraint drift.
+keys = {"job_index", "job_id", "status", "message", "bridge.radius_m", "train.speed_kmh",
+        "point", "span", "car", "wall_time_s"}
+all_null = {f"f_vehicle_{k}_hz" for k in range(1, 6)} | {f"s_v_{k}" for k in range(1, 6)} \
+    | {"constraint_drift_m"}
 # moving forces: the vehicles table holds its schema and no rows
 rows = {"jobs": N, "bridge": N * POINTS, "vehicles": 0, "timings": N}
 tables = {}
@@ -56,9 +63,13 @@ for name, want in schemas.items():
     t = pq.read_table(path)
     got = [(f.name, f.type) for f in t.schema]
     assert got == want, f"{name}: schema {got} != {want}"
-    assert all(not f.nullable for f in t.schema), f"{name}: nullable fields {t.schema}"
+    for f in t.schema:
+        assert f.nullable == (f.name not in keys), f"{name}: {f.name} nullable={f.nullable}"
     assert t.num_rows == rows[name], f"{name}: {t.num_rows} rows, expected {rows[name]}"
-    assert all(t.column(i).null_count == 0 for i in range(t.num_columns)), name
+    for f in t.schema:
+        nulls = t.column(f.name).null_count
+        want_nulls = t.num_rows if f.name in all_null else 0
+        assert nulls == want_nulls, f"{name}.{f.name}: {nulls} nulls, expected {want_nulls}"
     f = pq.ParquetFile(path)
     assert f.metadata.num_row_groups == (math.ceil(N / CHUNK) if rows[name] else 0), \
         f"{name}: {f.metadata.num_row_groups} row groups"

@@ -568,13 +568,13 @@ fn malformed_axis_options() {
             "train.speed_kmh=1:2",
             "train.speed_kmh",
             "1:2",
-            "three numbers",
+            "three finite numbers",
         ),
         (
             "train.speed_kmh=100:abc:5",
             "train.speed_kmh",
             "100:abc:5",
-            "three numbers",
+            "three finite numbers",
         ),
         (
             "train.speed_kmh=",

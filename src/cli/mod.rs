@@ -73,6 +73,11 @@ impl ScenarioArgs {
             doc.apply_set(s)?;
         }
         scenario::check_tables(&doc)?;
+        // A sweep file given to `modes` or `simulate` runs its base scenario; its [sweep]
+        // table is still checked, so a typo there is not silently ignored.
+        if doc.get("sweep").is_some() {
+            SweepSpec::from_doc(&doc, &[])?;
+        }
         Ok(doc)
     }
 }
@@ -616,6 +621,14 @@ fn shard_from_slurm() -> Result<Option<(usize, usize)>> {
         whole("SLURM_ARRAY_TASK_COUNT", &count)?,
         whole("SLURM_ARRAY_TASK_MIN", &min)?,
     );
+    if !(1..=limits::MAX_SHARDS).contains(&count_n) {
+        return Err(crate::Error::input(
+            "SLURM_ARRAY_TASK_COUNT",
+            "shard",
+            &count,
+            format!("an array of 1 to {} tasks", limits::MAX_SHARDS),
+        ));
+    }
     let k = id_n.checked_sub(min_n).map(|d| d + 1);
     match k {
         Some(k) if k <= count_n && (1..=limits::MAX_SHARDS).contains(&count_n) => {

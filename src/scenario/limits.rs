@@ -15,6 +15,10 @@ pub const MAX_OBSERVE_POINTS: usize = 1000;
 pub const MAX_SPAN_ANGLE_RAD: f64 = 0.5;
 /// Largest angle the whole deck may turn, rad (half a circle).
 pub const MAX_DECK_ANGLE_RAD: f64 = std::f64::consts::PI;
+/// The self-weight deflection of a span, taken as a simple beam, must stay below L over this
+/// (real decks sag L/1000 or less under their weight; L/20 only refuses impossible sets of E,
+/// I and m that are each in range).
+pub const MIN_SAG_RATIO: f64 = 20.0;
 /// Time steps of one job, for every vehicle model.
 pub const MAX_STEPS: usize = 2_000_000;
 /// Memory one job may need for its records and histories, bytes.
@@ -76,9 +80,10 @@ pub fn estimated_job_bytes(sc: &Scenario, steps: f64) -> f64 {
     records + histories
 }
 
-/// Refuse a job whose time steps or memory would exceed the limits; `source` is the file (or
-/// `--set`, or a sweep axis) the scenario came from.
-pub fn check_job_size(sc: &Scenario, source: &str) -> Result<()> {
+/// Refuse a job whose time steps or memory would exceed the limits; `source` names where the
+/// keys that set the steps came from, `memory_source` those that set the histories (the file,
+/// `--set`, or a sweep axis).
+pub fn check_job_size(sc: &Scenario, source: &str, memory_source: &str) -> Result<()> {
     let steps = estimated_steps(sc);
     if !(steps <= MAX_STEPS as f64) {
         return Err(Error::input(
@@ -98,7 +103,7 @@ pub fn check_job_size(sc: &Scenario, source: &str) -> Result<()> {
     let bytes = estimated_job_bytes(sc, steps);
     if bytes > MAX_JOB_BYTES {
         return Err(Error::input(
-            source,
+            memory_source,
             "output.history, output.observe_m, train.cars and the time steps",
             format!("about {:.1} GiB per job", bytes / 1024f64.powi(3)),
             format!(

@@ -64,6 +64,23 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
     let torsion_constant = r.ranged("torsion_constant_m4")?;
     let torsional_mass = r.ranged_or("torsional_mass_kg_m", m * (i_vertical + i_lateral) / area)?;
     let damping_ratio = r.ranged_or("damping_ratio", 0.02)?;
+    // Each value may be in range and the deck still not carry itself: E, I and m together
+    // must give a self-weight deflection of a simple span below L/20.
+    let sag = 5.0 * m * crate::units::G * span_length.powi(4) / (384.0 * e * i_vertical);
+    if sag > span_length / limits::MIN_SAG_RATIO {
+        return Err(r.err(
+            "i_vertical_m4",
+            i_vertical,
+            &format!(
+                "a deck that carries its own weight: with mass_per_length_kg_m = {m}, \
+                 youngs_modulus_pa = {e:e} and span_length_m = {span_length}, the self-weight \
+                 deflection of a simple span 5 m g L^4 / (384 E I) = {sag:.3e} m exceeds L/{} = \
+                 {:.3} m",
+                limits::MIN_SAG_RATIO,
+                span_length / limits::MIN_SAG_RATIO
+            ),
+        ));
+    }
     let supports_name = r.string_or("supports", "hinged")?;
     let supports = Supports::from_name(&supports_name)
         .ok_or_else(|| r.err("supports", &supports_name, "one of hinged, free-mid"))?;
@@ -333,8 +350,16 @@ pub fn solver_spec(doc: &Doc) -> Result<SolverSpec> {
     let dt = r.ranged_or("dt_s", d.dt)?;
     let gamma = r.ranged_or("newmark_gamma", d.gamma)?;
     let beta = r.ranged_or("newmark_beta", d.beta)?;
-    if let Err(e) = Newmark::new(dt, gamma, beta) {
-        return Err(r.err("newmark_beta", beta, &e.to_string()));
+    if Newmark::new(dt, gamma, beta).is_err() {
+        return Err(r.err(
+            "newmark_beta",
+            beta,
+            &format!(
+                "beta >= gamma/2 = {} with newmark_gamma = {gamma} (an unconditionally stable \
+                 pair; average acceleration: 0.5, 0.25)",
+                gamma / 2.0
+            ),
+        ));
     }
     let modal_cutoff_hz = r.ranged_or("modal_cutoff_hz", d.modal_cutoff_hz)?;
     let free_vibration = r.ranged_or("free_vibration_s", d.free_vibration)?;
@@ -476,6 +501,17 @@ pub fn resolve(doc: &Doc) -> Result<Scenario> {
         observe,
         history,
     };
-    limits::check_job_size(&sc, doc.file())?;
+    // Name `--set` (or the axis) when one of the keys that set the size came from there.
+    let source_of = |keys: &[&str]| {
+        keys.iter()
+            .map(|k| doc.source_of(k))
+            .find(|s| s != doc.file())
+            .unwrap_or_else(|| doc.file().to_string())
+    };
+    limits::check_job_size(
+        &sc,
+        &source_of(&["train.speed_kmh", "solver.dt_s", "solver.free_vibration_s"]),
+        &source_of(&["output.history", "output.observe_m", "train.cars"]),
+    )?;
     Ok(sc)
 }

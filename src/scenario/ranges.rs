@@ -158,6 +158,60 @@ mod tests {
         }
     }
 
+    /// The `range` column of the key tables in sweeps/README.md, by dotted key.
+    fn readme_ranges() -> Vec<(String, String)> {
+        let text = include_str!("../../sweeps/README.md");
+        let mut section = String::new();
+        let mut out = Vec::new();
+        for line in text.lines() {
+            if let Some(rest) = line.strip_prefix("## `[") {
+                section = rest.split(']').next().unwrap().to_string();
+                continue;
+            }
+            if line.starts_with("## ") {
+                section.clear();
+            }
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            if cells.len() < 3 || !cells[1].starts_with('`') {
+                continue;
+            }
+            let key = cells[1].trim_matches('`');
+            let last = cells[cells.len() - 2];
+            if key.contains('.') {
+                // The vehicle-file table: key, unit, range.
+                out.push((key.to_string(), last.to_string()));
+            } else if !section.is_empty() {
+                out.push((format!("{section}.{key}"), last.to_string()));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn readme_shows_every_range_as_the_code_has_it() {
+        let docs = readme_ranges();
+        for r in SCENARIO_RANGES.iter().chain(VEHICLE_RANGES) {
+            if r.key == "train.s_b" {
+                continue; // a sweep key, documented with the [sweep] table
+            }
+            let found = docs.iter().find(|(k, _)| k == r.key);
+            let Some((_, shown)) = found else {
+                panic!("sweeps/README.md has no row for {}", r.key)
+            };
+            assert_eq!(*shown, r.doc(), "{}", r.key);
+        }
+    }
+
+    #[test]
+    fn vehicle_files_show_every_range_as_the_code_has_it() {
+        for (name, text) in crate::vehicle::params::BUILTIN {
+            for r in VEHICLE_RANGES {
+                let line = format!("#   {}: {} {}", r.key, r.doc(), r.unit);
+                assert!(text.contains(&line), "vehicles/{name}.toml lacks `{line}`");
+            }
+        }
+    }
+
     #[test]
     fn docs_format() {
         let s = range_of("bridge.youngs_modulus_pa").unwrap();

@@ -13,6 +13,8 @@ pub struct Doc {
     file: String,
     table: toml::Table,
     overridden: BTreeMap<String, String>,
+    /// Top-level keys of the file as read (before any override).
+    file_tables: BTreeSet<String>,
 }
 
 impl Doc {
@@ -30,6 +32,7 @@ impl Doc {
         })?;
         Ok(Self {
             file: file.to_string(),
+            file_tables: table.keys().cloned().collect(),
             table,
             overridden: BTreeMap::new(),
         })
@@ -47,10 +50,22 @@ impl Doc {
 
     /// Where a dotted key's value came from: the file, or `--set`.
     pub fn source_of(&self, key: &str) -> String {
-        match self.overridden.get(key) {
-            Some(src) => src.clone(),
-            None => self.file.clone(),
+        if let Some(src) = self.overridden.get(key) {
+            return src.clone();
         }
+        // A table that exists only because `--set table.key=...` created it.
+        let prefix = format!("{key}.");
+        let from_set = self.overridden.iter().find(|(k, _)| k.starts_with(&prefix));
+        match (from_set, self.file_has(key)) {
+            (Some((_, src)), false) => src.clone(),
+            _ => self.file.clone(),
+        }
+    }
+
+    /// Whether the file itself (before overrides) has the top-level `key`: a key that is
+    /// overridden or created below it counts only if the file wrote the table.
+    fn file_has(&self, key: &str) -> bool {
+        self.file_tables.contains(key)
     }
 
     /// Apply `table.key=value`. The value is parsed as a TOML value (number, boolean, string in

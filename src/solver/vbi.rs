@@ -219,8 +219,12 @@ pub struct CarRecord {
     pub min_wheel_load: f64,
     /// Largest |lateral wheelset force| λ_T, N.
     pub max_lateral_force: f64,
-    /// Largest derailment coefficient Q/P (Q = |λ_T|/2 on the less loaded wheel).
+    /// Largest derailment coefficient Q/P (Q = |λ_T|/2 on the less loaded wheel), over the
+    /// steps where both wheel loads are positive.
     pub max_derailment: f64,
+    /// Whether a wheel load reached zero or below (lift-off): rigid contact then holds the
+    /// wheel on the rail, which the model cannot represent, and Q/P is unbounded.
+    pub wheel_lift_off: bool,
     /// Static wheel load P₀ (mean over the wheels), N.
     pub static_wheel_load: f64,
     /// Car-body vertical acceleration history (one value per step), m/s².
@@ -1302,6 +1306,8 @@ impl VbiRun<'_> {
                     let pmin = pl.min(pr);
                     if pmin > 0.0 {
                         rec.max_derailment = rec.max_derailment.max(0.5 * qt.abs() / pmin);
+                    } else {
+                        rec.wheel_lift_off = true;
                     }
                     if !wk.wheel_on[w] {
                         continue;

@@ -28,6 +28,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
         names.sort();
         found.extend(names);
     }
+    // The same folder named twice (or by two spellings) is one set of shards.
+    let mut seen = std::collections::BTreeSet::new();
+    found.retain(|p| seen.insert(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone())));
     if found.is_empty() {
         return Err(Error::Invalid(format!(
             "no shard tables (jobs.shard-K-of-N.parquet) found in {}",
@@ -126,8 +129,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
                 .collect();
             if !missing.is_empty() {
                 return Err(Error::Invalid(format!(
-                    "{} job(s) missing from the shards (first: {:?})",
+                    "{} job(s) missing from the shards in {} (first: {:?}): run the missing \
+                     shards, or name every folder that holds shards",
                     missing.len(),
+                    dirs.iter()
+                        .map(|d| d.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     &missing[..missing.len().min(10)]
                 )));
             }

@@ -310,7 +310,7 @@ fn set_speed_from_s_b(sc: &mut Scenario, s_b: f64, group: &BridgeGroup) -> Resul
             )));
         }
     }
-    limits::check_job_size(sc, S_B_KEY)
+    limits::check_job_size(sc, S_B_KEY, S_B_KEY)
 }
 
 /// Apply assignments to a document; returns the S^B value if the special key is among them.

@@ -24,6 +24,7 @@
 //! axis outermost. `--axis key=from:to:step` and `--axis key=a,b,c` add axes on the command line.
 
 use crate::error::{Error, Result};
+use crate::scenario::ranges::short;
 use crate::scenario::reader::parse_value;
 use crate::scenario::{limits, Doc, TABLES};
 
@@ -437,8 +438,12 @@ fn range_values(
                     format!("{origin}.step"),
                     h,
                     format!(
-                        "a step giving at most {MAX_RANGE_POINTS} points ({from} to {to} by {h} \
-                         gives {n:.0})"
+                        "a step giving at most {MAX_RANGE_POINTS} points ({} to {} by {} gives \
+                         {})",
+                        short(from),
+                        short(to),
+                        short(h),
+                        short(n)
                     ),
                 ));
             }
@@ -482,7 +487,7 @@ pub fn parse_cli_axis(text: &str) -> Result<Axis> {
         let parts: Vec<&str> = rhs.split(':').collect();
         let nums: Vec<Option<f64>> = parts.iter().map(|p| p.trim().parse::<f64>().ok()).collect();
         match (parts.len(), nums.as_slice()) {
-            (3, [Some(a), Some(b), Some(h)]) => {
+            (3, [Some(a), Some(b), Some(h)]) if a.is_finite() && b.is_finite() && h.is_finite() => {
                 let integer = parts.iter().all(|p| p.trim().parse::<i64>().is_ok());
                 range_values("--axis", &key, *a, *b, Some(*h), None, integer)?
             }
@@ -491,7 +496,7 @@ pub fn parse_cli_axis(text: &str) -> Result<Axis> {
                     "--axis",
                     &key,
                     rhs,
-                    "from:to:step with three numbers",
+                    "from:to:step with three finite numbers",
                 ))
             }
         }
