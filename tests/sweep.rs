@@ -547,9 +547,10 @@ fn merged_shards_equal_the_unsharded_run() {
         ]);
         expect_code(&o, 0);
     }
-    assert_eq!(rows[0], (0..8).collect::<Vec<u64>>());
-    assert_eq!(rows[1], (8..16).collect::<Vec<u64>>());
-    assert_eq!(rows[2], (16..22).collect::<Vec<u64>>());
+    // Shards are contiguous runs of jobs that together cover the plan once.
+    let all: Vec<u64> = rows.concat();
+    assert_eq!(all, (0..22).collect::<Vec<u64>>(), "{rows:?}");
+    assert!(rows.iter().all(|r| !r.is_empty()), "{rows:?}");
 
     let o = run_bin(&[&"merge", &d("s1"), &d("s2"), &d("s3"), &"--out", &d("m")]);
     expect_code(&o, 0);
@@ -562,8 +563,10 @@ fn merged_shards_equal_the_unsharded_run() {
     let o = run_bin(&[&"merge", &d("s1"), &d("s3"), &"--out", &d("missing")]);
     expect_code(&o, 2);
     let err = text(&o.stderr);
+    let gap: Vec<String> = rows[1].iter().map(|j| j.to_string()).collect();
     assert!(
-        err.contains("8 job(s) missing") && err.contains("[8, 9, 10, 11, 12, 13, 14, 15]"),
+        err.contains(&format!("{} job(s) missing", rows[1].len()))
+            && err.contains(&format!("[{}]", gap.join(", "))),
         "{err}"
     );
     assert!(!d("missing").join("jobs.parquet").exists());
@@ -612,8 +615,8 @@ fn merged_shards_equal_the_unsharded_run() {
     );
 }
 
-/// More shards than chunks: the empty shards write empty tables and the merge still equals
-/// the unsharded run.
+/// More shards than jobs: one job per shard, the last shards empty (they write empty
+/// tables), and the merge still equals the unsharded run.
 #[test]
 fn empty_shards_merge_to_the_unsharded_run() {
     let tmp = tempfile::tempdir().unwrap();
@@ -621,17 +624,17 @@ fn empty_shards_merge_to_the_unsharded_run() {
     let reference = tmp.path().join("ref");
     run_lib(&plan, &reference, 2, 256);
     let mut dirs = Vec::new();
-    for k in 1..=3 {
+    for k in 1..=25 {
         let out = tmp.path().join(format!("s{k}"));
         let opts = RunOptions {
             out: out.clone(),
             threads: 2,
             resume: false,
-            shard: Some((k, 3)),
+            shard: Some((k, 25)),
             chunk: 256,
         };
         let s = run(&plan, &opts, &Quiet).unwrap();
-        assert_eq!(s.jobs, if k == 3 { 22 } else { 0 }, "shard {k}");
+        assert_eq!(s.jobs, usize::from(k <= 22), "shard {k}");
         dirs.push(out);
     }
     let merged = tmp.path().join("merged");

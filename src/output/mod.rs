@@ -748,33 +748,88 @@ pub fn read_metadata(path: &Path) -> Result<Vec<(String, String)>> {
 /// Reads the whole file at `path` (all row groups) and its footer key-value metadata
 /// (without the [`ARROW_SCHEMA_KEY`] entry; a key without value reads as an empty string).
 pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
-    let builder = open_reader(path)?;
-    let metadata = footer_metadata(&builder);
-    let mut table = Table::new();
-    for f in builder.schema().fields() {
-        let data = ColumnData::empty_for(f.data_type()).ok_or_else(|| {
-            Error::output(
-                path,
-                format!(
-                    "column `{}` has unsupported type {}",
-                    f.name(),
-                    f.data_type()
-                ),
-            )
-        })?;
-        if f.is_nullable() {
-            table.push_nullable(f.name().clone(), data, Vec::new());
-        } else {
-            table.push(f.name().clone(), data);
+    let mut reader = TableReader::open(path)?;
+    let mut table = reader.empty();
+    while let Some(batch) = reader.next_batch()? {
+        for (c, b) in table.columns.iter_mut().zip(batch.columns) {
+            c.data.extend_from(&b.data);
+            if let (Some(v), Some(bv)) = (c.valid.as_mut(), b.valid) {
+                v.extend(bv);
+            }
         }
     }
-    let reader = builder
-        .build()
-        .map_err(|e| Error::output(path, format!("cannot read: {e}")))?;
-    for batch in reader {
+    Ok((table, reader.metadata))
+}
+
+/// Streaming Parquet reader: the file's schema as an empty [`Table`], its footer metadata, and
+/// its rows one record batch at a time (so a large file is never held whole).
+pub struct TableReader {
+    /// The file.
+    path: PathBuf,
+    /// Footer key-value metadata (without [`ARROW_SCHEMA_KEY`]).
+    pub metadata: Vec<(String, String)>,
+    /// Column names, types and nullability, no rows.
+    template: Table,
+    /// The batches still to read.
+    batches: parquet::arrow::arrow_reader::ParquetRecordBatchReader,
+}
+
+impl std::fmt::Debug for TableReader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TableReader")
+            .field("path", &self.path)
+            .finish()
+    }
+}
+
+impl TableReader {
+    /// Opens `path` and reads its footer.
+    pub fn open(path: &Path) -> Result<Self> {
+        let builder = open_reader(path)?;
+        let metadata = footer_metadata(&builder);
+        let mut template = Table::new();
+        for f in builder.schema().fields() {
+            let data = ColumnData::empty_for(f.data_type()).ok_or_else(|| {
+                Error::output(
+                    path,
+                    format!(
+                        "column `{}` has unsupported type {}",
+                        f.name(),
+                        f.data_type()
+                    ),
+                )
+            })?;
+            if f.is_nullable() {
+                template.push_nullable(f.name().clone(), data, Vec::new());
+            } else {
+                template.push(f.name().clone(), data);
+            }
+        }
+        let batches = builder
+            .build()
+            .map_err(|e| Error::output(path, format!("cannot read: {e}")))?;
+        Ok(TableReader {
+            path: path.to_path_buf(),
+            metadata,
+            template,
+            batches,
+        })
+    }
+
+    /// The file's columns with no rows.
+    pub fn empty(&self) -> Table {
+        self.template.clone()
+    }
+
+    /// The next record batch as a table, or `None` at the end.
+    pub fn next_batch(&mut self) -> Result<Option<Table>> {
+        let path = &self.path;
+        let Some(batch) = self.batches.next() else {
+            return Ok(None);
+        };
         let batch = batch.map_err(|e| Error::output(path, format!("cannot read: {e}")))?;
+        let mut table = self.template.clone();
         for (c, a) in table.columns.iter_mut().zip(batch.columns()) {
-            let before = c.data.len();
             match c.valid.as_mut() {
                 Some(valid) => valid.extend((0..a.len()).map(|i| a.is_valid(i))),
                 None if a.null_count() > 0 => {
@@ -793,11 +848,11 @@ pub fn read_table(path: &Path) -> Result<(Table, Vec<(String, String)>)> {
             }
             // The values under nulls are unspecified in Arrow: make them the placeholders.
             if let Some(valid) = &c.valid {
-                c.data.blank_nulls(before, valid);
+                c.data.blank_nulls(0, valid);
             }
         }
+        Ok(Some(table))
     }
-    Ok((table, metadata))
 }
 
 /// Column names of the Parquet file at `path`, in order (reads only the footer).

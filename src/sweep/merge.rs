@@ -3,7 +3,9 @@
 use super::folder::{first_mismatch, owner, FolderLock, Layout, Owner, TABLES};
 use super::runner::{failures, table_entries, DEFAULT_CHUNK};
 use crate::error::{Error, Result};
-use crate::output::{read_table, write_json_atomic, ColumnData, Table, TableWriter};
+use crate::output::{
+    read_metadata, write_json_atomic, ColumnData, Table, TableReader, TableWriter,
+};
 use std::path::{Path, PathBuf};
 
 /// Merge shard outputs (`jobs.shard-K-of-N.parquet` etc. in `dirs`) into `out`, checking that
@@ -11,7 +13,50 @@ use std::path::{Path, PathBuf};
 /// job appears exactly once. The merged tables equal those of an unsharded run, and
 /// `out/manifest.json` is written as by one. Tables of another sweep in `out` are replaced only
 /// with `force`; files vbisweep did not write never are.
+///
+/// The tables are streamed: shards are contiguous runs of jobs, so they are read in job order,
+/// one record batch at a time, and written one row group per chunk of the unsharded run;
+/// memory holds one chunk's rows, not the sweep.
 pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> {
+    let shards = find_shards(dirs)?;
+    // A shard still running holds its lock: refuse to merge a half-written sweep.
+    let _shard_locks: Vec<FolderLock> = shards
+        .iter()
+        .map(FolderLock::acquire)
+        .collect::<Result<_>>()?;
+    let merged_from: Vec<serde_json::Value> =
+        shards.iter().map(verify_shard).collect::<Result<_>>()?;
+    let md = common_metadata(&shards)?;
+    let get = |k: &str| md.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
+    let total: usize = get("vbisweep.total_jobs")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let chunk: usize = get("vbisweep.chunk_jobs")
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DEFAULT_CHUNK)
+        .max(1);
+    let ordered = in_job_order(&shards, total, dirs)?;
+    let md_out = unsharded_metadata(&md);
+
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let target = Layout::new(out, None);
+    let _lock = FolderLock::acquire(&target)?;
+    let spec = get("vbisweep.spec").unwrap_or_default();
+    check_merge_target(&target, &spec, force)?;
+    let mut written = Vec::new();
+    for name in TABLES {
+        let path = target.table(name);
+        stream_table(name, &ordered, chunk, &path, &md_out)?;
+        written.push(path);
+    }
+    write_merged_manifest(&target, &spec, total, chunk, &merged_from)?;
+    written.push(target.manifest());
+    Ok(written)
+}
+
+/// The shards in `dirs` (each folder's `jobs.shard-K-of-N.parquet`), one per file even when a
+/// folder is named twice.
+fn find_shards(dirs: &[PathBuf]) -> Result<Vec<Layout>> {
     let mut found: Vec<PathBuf> = Vec::new();
     for d in dirs {
         let rd = std::fs::read_dir(d).map_err(|e| Error::io(d, e))?;
@@ -28,39 +73,37 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
         names.sort();
         found.extend(names);
     }
-    // The same folder named twice (or by two spellings) is one set of shards.
     let mut seen = std::collections::BTreeSet::new();
     found.retain(|p| seen.insert(std::fs::canonicalize(p).unwrap_or_else(|_| p.clone())));
     if found.is_empty() {
         return Err(Error::Invalid(format!(
             "no shard tables (jobs.shard-K-of-N.parquet) found in {}",
-            dirs.iter()
-                .map(|d| d.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
+            folder_list(dirs)
         )));
     }
-    let shards: Vec<Layout> = found.iter().map(|jp| shard_layout(jp)).collect();
-    // A shard still running holds its lock: refuse to merge a half-written sweep.
-    let _shard_locks: Vec<FolderLock> = shards
-        .iter()
-        .map(FolderLock::acquire)
-        .collect::<Result<_>>()?;
-    let mut md_ref: Option<Vec<(String, String)>> = None;
-    let mut parts: [Vec<Table>; 4] = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-    let mut merged_from = Vec::new();
-    for layout in &shards {
-        let (suffix, dir) = (&layout.suffix, &layout.dir);
-        merged_from.push(verify_shard(layout)?);
-        for (i, t) in TABLES.iter().enumerate() {
-            let p = dir.join(format!("{t}{suffix}.parquet"));
-            let (tab, md) = read_table(&p)?;
-            let md: Vec<(String, String)> = md
+    Ok(found.iter().map(|jp| shard_layout(jp)).collect())
+}
+
+fn folder_list(dirs: &[PathBuf]) -> String {
+    dirs.iter()
+        .map(|d| d.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The footer metadata every table of every shard shares (all but `vbisweep.shard`); a table
+/// of another sweep is refused naming it.
+fn common_metadata(shards: &[Layout]) -> Result<Vec<(String, String)>> {
+    let mut reference: Option<Vec<(String, String)>> = None;
+    for layout in shards {
+        for t in TABLES {
+            let p = layout.table(t);
+            let md: Vec<(String, String)> = read_metadata(&p)?
                 .into_iter()
                 .filter(|(k, _)| k != "vbisweep.shard")
                 .collect();
-            match &md_ref {
-                None => md_ref = Some(md),
+            match &reference {
+                None => reference = Some(md),
                 Some(r) if *r != md => {
                     return Err(Error::output(
                         &p,
@@ -69,21 +112,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
                 }
                 _ => {}
             }
-            parts[i].push(tab);
         }
     }
-    let md = md_ref.unwrap_or_default();
-    let get = |k: &str| md.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
-    let total: usize = get("vbisweep.total_jobs")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0);
-    let chunk: usize = get("vbisweep.chunk_jobs")
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(DEFAULT_CHUNK);
-    let mut md_out = md.clone();
-    md_out.push(("vbisweep.shard".to_string(), "all".to_string()));
-    md_out.sort_by(|a, b| a.0.cmp(&b.0));
-    // Reproduce the metadata order of an unsharded run.
+    Ok(reference.unwrap_or_default())
+}
+
+/// The metadata of an unsharded run's tables, in its order.
+fn unsharded_metadata(md: &[(String, String)]) -> Vec<(String, String)> {
+    let mut out = md.to_vec();
+    out.push(("vbisweep.shard".to_string(), "all".to_string()));
     let order = [
         "vbisweep.version",
         "vbisweep.spec",
@@ -91,79 +128,125 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
         "vbisweep.chunk_jobs",
         "vbisweep.shard",
     ];
-    md_out.sort_by_key(|(k, _)| order.iter().position(|o| o == k).unwrap_or(usize::MAX));
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out.sort_by_key(|(k, _)| order.iter().position(|o| o == k).unwrap_or(usize::MAX));
+    out
+}
 
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let target = Layout::new(out, None);
-    let _lock = FolderLock::acquire(&target)?;
-    let spec = get("vbisweep.spec").unwrap_or_default();
-    check_merge_target(&target, &spec, force)?;
-    let mut written = Vec::new();
-    for (i, name) in TABLES.iter().enumerate() {
-        let all = Table::concat(&parts[i])?;
-        let idx = match all.column("job_index") {
-            Some(ColumnData::U64(v)) => v.clone(),
-            _ => return Err(Error::Invalid(format!("{name} tables lack job_index"))),
+/// The first job and the number of jobs of a shard, from its jobs table (which must list
+/// consecutive jobs).
+fn job_span(layout: &Layout) -> Result<(u64, u64)> {
+    let path = layout.table("jobs");
+    let mut r = TableReader::open(&path)?;
+    let (mut first, mut next) = (None, 0u64);
+    while let Some(t) = r.next_batch()? {
+        let Some(ColumnData::U64(idx)) = t.column("job_index") else {
+            return Err(Error::output(&path, "has no job_index column"));
         };
-        if i == 0 {
-            let mut seen = vec![0u8; total];
-            for &j in &idx {
-                let j = j as usize;
-                if j >= total {
-                    return Err(Error::Invalid(format!(
-                        "job index {j} is beyond the plan of {total} jobs"
-                    )));
-                }
-                seen[j] = seen[j].saturating_add(1);
+        for &j in idx {
+            if first.is_some() && j != next {
+                return Err(Error::output(
+                    &path,
+                    format!(
+                        "lists job {j} after job {}: a shard's jobs are consecutive",
+                        next - 1
+                    ),
+                ));
             }
-            if let Some(d) = seen.iter().position(|&c| c > 1) {
-                return Err(Error::Invalid(format!(
-                    "job {d} appears in more than one shard"
-                )));
-            }
-            let missing: Vec<usize> = seen
-                .iter()
-                .enumerate()
-                .filter(|(_, &c)| c == 0)
-                .map(|(j, _)| j)
-                .collect();
-            if !missing.is_empty() {
-                return Err(Error::Invalid(format!(
-                    "{} job(s) missing from the shards in {} (first: {:?}): run the missing \
-                     shards, or name every folder that holds shards",
-                    missing.len(),
-                    dirs.iter()
-                        .map(|d| d.display().to_string())
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    &missing[..missing.len().min(10)]
-                )));
-            }
+            first.get_or_insert(j);
+            next = j + 1;
         }
-        let mut order_idx: Vec<usize> = (0..idx.len()).collect();
-        order_idx.sort_by_key(|&r| idx[r]);
-        let sorted = all.take_rows(&order_idx);
-        let sidx: Vec<u64> = order_idx.iter().map(|&r| idx[r]).collect();
-        let path = out.join(format!("{name}.parquet"));
-        let mut w = TableWriter::create(&path, &md_out)?;
-        let n_chunks = total.div_ceil(chunk.max(1));
-        let mut start = 0;
-        for c in 0..n_chunks {
-            let hi = ((c + 1) * chunk) as u64;
-            let mut end = start;
-            while end < sidx.len() && sidx[end] < hi {
-                end += 1;
-            }
-            let rows: Vec<usize> = (start..end).collect();
-            w.write(&sorted.take_rows(&rows))?;
-            start = end;
-        }
-        w.finish()?;
-        written.push(path);
     }
-    write_merged_manifest(&target, &spec, total, chunk, &merged_from)?;
-    written.push(target.manifest());
-    Ok(written)
+    Ok(first.map_or((0, 0), |f| (f, next - f)))
+}
+
+/// The shards sorted by their first job, checked to tile the plan: no job twice, none missing.
+fn in_job_order(shards: &[Layout], total: usize, dirs: &[PathBuf]) -> Result<Vec<Layout>> {
+    let mut spans: Vec<(u64, u64, &Layout)> = Vec::new();
+    for l in shards {
+        let (first, count) = job_span(l)?;
+        if count > 0 {
+            spans.push((first, count, l));
+        }
+    }
+    spans.sort_by_key(|(first, ..)| *first);
+    let mut missing: Vec<u64> = Vec::new();
+    let mut next = 0u64;
+    for (first, count, _) in &spans {
+        if *first < next {
+            return Err(Error::Invalid(format!(
+                "job {first} appears in more than one shard"
+            )));
+        }
+        missing.extend(next..*first);
+        next = first + count;
+    }
+    if next > total as u64 {
+        return Err(Error::Invalid(format!(
+            "job index {} is beyond the plan of {total} jobs",
+            next - 1
+        )));
+    }
+    missing.extend(next..total as u64);
+    if !missing.is_empty() {
+        return Err(Error::Invalid(format!(
+            "{} job(s) missing from the shards in {} (first: {:?}): run the missing shards, or \
+             name every folder that holds shards",
+            missing.len(),
+            folder_list(dirs),
+            &missing[..missing.len().min(10)]
+        )));
+    }
+    Ok(spans.into_iter().map(|(.., l)| l.clone()).collect())
+}
+
+/// Write table `name` of the shards (in job order) to `path`, one row group per chunk of
+/// `chunk` jobs of the plan, as an unsharded run writes it.
+fn stream_table(
+    name: &str,
+    ordered: &[Layout],
+    chunk: usize,
+    path: &Path,
+    md: &[(String, String)],
+) -> Result<()> {
+    let mut w = TableWriter::create(path, md)?;
+    let mut open: Option<(u64, Vec<Table>)> = None;
+    let mut template: Option<Table> = None;
+    for layout in ordered {
+        let part = layout.table(name);
+        let mut r = TableReader::open(&part)?;
+        template.get_or_insert_with(|| r.empty());
+        while let Some(t) = r.next_batch()? {
+            let Some(ColumnData::U64(idx)) = t.column("job_index") else {
+                return Err(Error::output(&part, "has no job_index column"));
+            };
+            let idx = idx.clone();
+            let mut start = 0;
+            while start < idx.len() {
+                let c = idx[start] / chunk as u64;
+                let mut end = start;
+                while end < idx.len() && idx[end] / chunk as u64 == c {
+                    end += 1;
+                }
+                if open.as_ref().is_some_and(|(oc, _)| *oc != c) {
+                    if let Some((_, rows)) = open.take() {
+                        w.write(&Table::concat(&rows)?)?;
+                    }
+                }
+                let rows: Vec<usize> = (start..end).collect();
+                open.get_or_insert_with(|| (c, Vec::new()))
+                    .1
+                    .push(t.take_rows(&rows));
+                start = end;
+            }
+        }
+    }
+    match open {
+        Some((_, rows)) => w.write(&Table::concat(&rows)?)?,
+        // No rows at all (a moving-force vehicles table): the schema alone.
+        None => w.write(&template.unwrap_or_default())?,
+    }
+    w.finish()
 }
 
 /// The layout of the shard whose jobs table is `jobs_path` (`DIR/jobs.shard-K-of-N.parquet`).
@@ -267,7 +350,7 @@ fn write_merged_manifest(
     shards: &[serde_json::Value],
 ) -> Result<()> {
     let sum = |k: &str| shards.iter().filter_map(|m| m[k].as_u64()).sum::<u64>();
-    let failures = failures(&target.table("jobs"))?;
+    let (failed, failures) = failures(&target.table("jobs"))?;
     let manifest = serde_json::json!({
         "vbisweep_version": env!("CARGO_PKG_VERSION"),
         "spec": serde_json::from_str::<serde_json::Value>(spec).unwrap_or_default(),
@@ -277,8 +360,8 @@ fn write_merged_manifest(
         "merged_shards": shards.iter().map(|m| m["shard"].clone()).collect::<Vec<_>>(),
         "computed_now": sum("computed_now"),
         "resumed": sum("resumed"),
-        "failed": failures.len(),
-        "failures": failures.iter().take(1000).collect::<Vec<_>>(),
+        "failed": failed,
+        "failures": failures,
         "chunk_jobs": chunk,
         "wall_time_s": shards.iter().filter_map(|m| m["wall_time_s"].as_f64()).sum::<f64>(),
         "tables": TABLES.iter().map(|t| format!("{t}.parquet")).collect::<Vec<_>>(),

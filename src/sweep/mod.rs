@@ -9,6 +9,7 @@
 //! * [`resume`]: what a run finds in its folder: complete chunks, damaged parts, leftovers.
 //! * [`merge`]: shards into the tables of an unsharded run.
 
+pub mod cost;
 pub mod folder;
 pub mod merge;
 pub mod plan;

@@ -23,6 +23,8 @@ pub struct Job {
     pub group: Option<usize>,
     /// Why the job cannot run (invalid combination), if so.
     pub error: Option<String>,
+    /// Estimated work ([`super::cost::job_cost`]): shards are balanced on it.
+    pub cost: f64,
 }
 
 /// A prepared bridge shared by a group of jobs (or the reason it could not be prepared).
@@ -161,11 +163,15 @@ impl Plan {
                 values,
                 group: None,
                 error: None,
+                cost: 1.0,
             };
             match plan.resolve_with_groups(&job, &mut group_of) {
                 Ok((sc, g)) => {
                     job.group = Some(g);
                     job.id = scenario_id(&sc);
+                    if let Ok(pb) = &plan.groups[g].prepared {
+                        job.cost = super::cost::job_cost(&sc, pb);
+                    }
                 }
                 Err(e) => {
                     job.error = Some(e.to_string());

@@ -19,9 +19,9 @@ pub(super) struct Target<'a> {
     pub spec: String,
     /// Jobs per chunk.
     pub chunk: usize,
-    /// The plan's jobs.
+    /// The jobs of this output: the plan's, or a shard's.
     pub jobs: &'a [Job],
-    /// The chunks of this output (all, or a shard's).
+    /// The chunks of this output, counted from its first job.
     pub chunks: std::ops::Range<usize>,
 }
 

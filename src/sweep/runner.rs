@@ -10,7 +10,9 @@ use super::plan::{Job, Plan};
 use super::resume::{self, Target};
 use super::tables::{chunk_tables, empty_table, write_histories};
 use crate::error::{Error, Result};
-use crate::output::{read_table, write_json_atomic, write_table, ColumnData, Table, TableWriter};
+use crate::output::{
+    read_table, write_json_atomic, write_table, ColumnData, Table, TableReader, TableWriter,
+};
 use crate::scenario::limits;
 use crate::simulation::{self, JobOutcome};
 use crate::solver::{ObsHistory, VehicleHistory};
@@ -115,14 +117,6 @@ fn run_job(plan: &Plan, job: &Job, layout: &Layout, mark: &str) -> JobResult {
         outcome,
         wall_s: t0.elapsed().as_secs_f64(),
         histories,
-    }
-}
-
-/// Chunk range of a shard.
-fn shard_chunks(n_chunks: usize, shard: Option<(usize, usize)>) -> std::ops::Range<usize> {
-    match shard {
-        None => 0..n_chunks,
-        Some((k, n)) => ((k - 1) * n_chunks / n)..(k * n_chunks / n),
     }
 }
 
@@ -333,12 +327,17 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
     let t0 = Instant::now();
     check_options(opts)?;
     let chunk = opts.chunk;
-    let n_chunks = plan.jobs.len().div_ceil(chunk);
+    // A shard is a contiguous run of jobs of about 1/N of the estimated work; its chunks
+    // (part files and, unsharded, row groups) are counted from its first job.
+    let jobs = match opts.shard {
+        None => &plan.jobs[..],
+        Some((k, n)) => &plan.jobs[super::cost::shard_range(&plan.jobs, k, n)],
+    };
     let target = Target {
         spec: plan.spec_json(),
         chunk,
-        jobs: &plan.jobs,
-        chunks: shard_chunks(n_chunks, opts.shard),
+        jobs,
+        chunks: 0..jobs.len().div_ceil(chunk),
     };
     let layout = Layout::new(&opts.out, opts.shard);
     std::fs::create_dir_all(&layout.dir).map_err(|e| out_dir_error(&layout.dir, &e))?;
@@ -376,7 +375,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         write_finals(plan, &layout, &target, &md)?
     };
 
-    let failures = failures(&layout.table("jobs"))?;
+    let (failed, failures) = failures(&layout.table("jobs"))?;
     let wall_s = t0.elapsed().as_secs_f64();
     let manifest = serde_json::json!({
         "vbisweep_version": env!("CARGO_PKG_VERSION"),
@@ -387,8 +386,8 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         "distinct_bridges": plan.groups.len(),
         "computed_now": computed,
         "resumed": resumed,
-        "failed": failures.len(),
-        "failures": failures.iter().take(1000).collect::<Vec<_>>(),
+        "failed": failed,
+        "failures": failures,
         "threads": pool.current_num_threads(),
         "chunk_jobs": chunk,
         "wall_time_s": wall_s,
@@ -406,7 +405,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         jobs: shard_jobs,
         computed,
         resumed,
-        failed: failures.len(),
+        failed,
         wall_s,
         tables,
         warnings,
@@ -434,25 +433,32 @@ fn finished_histories(layout: &Layout) -> Vec<serde_json::Value> {
         .unwrap_or_default()
 }
 
-/// The failed jobs of a jobs table: `{job_index, message}` each.
-pub(super) fn failures(jobs_table: &Path) -> Result<Vec<serde_json::Value>> {
-    let (jt, _) = read_table(jobs_table)?;
-    Ok(
-        match (
+/// Most failed jobs a manifest lists.
+const LISTED_FAILURES: usize = 1000;
+
+/// The number of failed jobs in a jobs table and the first [`LISTED_FAILURES`] of them as
+/// `{job_index, message}` (read batch by batch).
+pub(super) fn failures(jobs_table: &Path) -> Result<(usize, Vec<serde_json::Value>)> {
+    let mut r = TableReader::open(jobs_table)?;
+    let mut count = 0;
+    let mut out = Vec::new();
+    while let Some(jt) = r.next_batch()? {
+        if let (Some(ColumnData::Str(s)), Some(ColumnData::Str(m)), Some(ColumnData::U64(ix))) = (
             jt.column("status"),
             jt.column("message"),
             jt.column("job_index"),
         ) {
-            (Some(ColumnData::Str(s)), Some(ColumnData::Str(m)), Some(ColumnData::U64(ix))) => s
-                .iter()
-                .zip(m)
-                .zip(ix)
-                .filter(|((s, _), _)| s.as_str() != "ok")
-                .map(|((_, m), i)| serde_json::json!({"job_index": i, "message": m}))
-                .collect(),
-            _ => Vec::new(),
-        },
-    )
+            for ((s, m), i) in s.iter().zip(m).zip(ix) {
+                if s.as_str() != "ok" {
+                    count += 1;
+                    if out.len() < LISTED_FAILURES {
+                        out.push(serde_json::json!({"job_index": i, "message": m}));
+                    }
+                }
+            }
+        }
+    }
+    Ok((count, out))
 }
 
 /// The output directory (given with `--out`) cannot be created.
