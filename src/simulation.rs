@@ -38,8 +38,12 @@ pub struct CarOutcome {
     pub min_wheel_load_n: f64,
     /// Static wheel load P₀, N.
     pub static_wheel_load_n: f64,
-    /// Largest derailment coefficient Q/P (Q = λ_T/2 against the less loaded wheel).
+    /// Largest derailment coefficient Q/P (Q = λ_T/2 against the less loaded wheel); NaN (a
+    /// null in the tables) after a wheel lift-off.
     pub derailment_coefficient: f64,
+    /// Whether a wheel load reached zero or below: the wheel lifted off, which rigid contact
+    /// cannot represent (a running-safety failure).
+    pub wheel_lift_off: bool,
     /// Wheel unloading rate (P₀ − P_min)/P₀.
     pub wheel_unloading_rate: f64,
     /// Largest |lateral wheelset force|, N.
@@ -240,6 +244,7 @@ fn car_outcome(planner: &mut FftPlanner<f64>, k: usize, r: &CarRecord, dt: f64) 
         } else {
             r.max_derailment
         },
+        wheel_lift_off: r.wheel_lift_off,
         wheel_unloading_rate: if p0 > 0.0 {
             (p0 - r.min_wheel_load) / p0
         } else {

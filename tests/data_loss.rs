@@ -190,7 +190,13 @@ fn resume_keeps_a_users_files_in_parts() {
         .flatten()
         .map(|e| e.file_name().to_string_lossy().to_string())
         .collect();
-    assert_eq!(left.len(), 2, "only the user's files are left: {left:?}");
+    // The user's files, and the folder's mark (it is still this output's parts folder).
+    assert_eq!(
+        left.len(),
+        3,
+        "only the user's files and the mark are left: {left:?}"
+    );
+    assert!(left.contains(&".vbisweep".to_string()), "{left:?}");
 }
 
 /// A run of the 603-job kill fixture stopped by SIGKILL once chunk 2 is recorded (so chunks
@@ -450,11 +456,9 @@ fn killed_at_twenty_random_moments_resumes_to_identical_tables() {
             .flatten()
             .map(|e| e.file_name().to_string_lossy().to_string())
             .collect();
-        assert_eq!(
-            left.len(),
-            5,
-            "trial {trial}: only the tables and manifest: {left:?}"
-        );
+        // The four tables, the manifest and the folder's mark.
+        assert_eq!(left.len(), 6, "trial {trial}: only the outputs: {left:?}");
+        assert!(left.contains(&".vbisweep.json".to_string()), "{left:?}");
     }
     eprintln!("20 kills, {killed_mid_run} of them mid-run (run of {full:.2} s)");
     assert!(

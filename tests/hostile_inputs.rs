@@ -584,10 +584,10 @@ fn cases() -> Vec<Case> {
         "30",
     ));
     v.push(set(
-        "train over 1000 m",
-        &["train.cars=50"],
+        "train over 5000 m",
+        &["train.cars=250"],
         "train.cars",
-        "50",
+        "250",
     ));
     v.push(
         set(
@@ -625,17 +625,17 @@ fn cases() -> Vec<Case> {
     );
     v.push(
         set(
-            "deck over half a circle",
+            "deck over a full circle",
             &[
                 "bridge.layout=\"multi-unit\"",
-                "bridge.spans=10",
+                "bridge.spans=20",
                 "bridge.span_length_m=40",
                 "bridge.radius_m=100",
             ],
             "bridge.radius_m",
             "100",
         )
-        .want(&["half a circle"]),
+        .want(&["a full circle"]),
     );
 
     // --- size limits -----------------------------------------------------------------------

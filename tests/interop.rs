@@ -46,13 +46,14 @@ schemas = {
                                     "min_wheel_load_n", "static_wheel_load_n",
                                     "derailment_coefficient", "wheel_unloading_rate",
                                     "peak_lateral_wheelset_force_n", "sperling_vertical",
-                                    "sperling_lateral"]],
+                                    "sperling_lateral"]]
+              + [("wheel_lift_off", b)],
     "timings": [("job_index", u64), ("job_id", s), ("wall_time_s", f64)],
 }
 # Identity and axis columns are never null; results may be (a failed job, a value that does
 # not apply); moving forces have no vehicle frequencies, S^V or constraint drift.
 keys = {"job_index", "job_id", "status", "message", "bridge.radius_m", "train.speed_kmh",
-        "point", "span", "car", "wall_time_s"}
+        "point", "span", "car", "wall_time_s", "wheel_lift_off"}
 all_null = {f"f_vehicle_{k}_hz" for k in range(1, 6)} | {f"s_v_{k}" for k in range(1, 6)} \
     | {"constraint_drift_m"}
 # moving forces: the vehicles table holds its schema and no rows

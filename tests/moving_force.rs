@@ -852,11 +852,11 @@ fn zero_car_length_is_rejected() {
     assert_names(&msg, &[FILE, "train.car_length_m", "0", "from 1 to 100 m"]);
 }
 
-/// 100 cars of 25 m = 2500 m > the 1000 m limit (scenario::MAX_TRAIN_LENGTH_M).
+/// 300 cars of 25 m = 7500 m > the 5000 m limit (scenario::MAX_TRAIN_LENGTH_M).
 #[test]
 fn too_long_train_is_rejected() {
-    let msg = error_for("cars = 10", "cars = 100");
-    assert_names(&msg, &[FILE, "train.cars", "100", "1000 m", "2500 m"]);
+    let msg = error_for("cars = 10", "cars = 300");
+    assert_names(&msg, &[FILE, "train.cars", "300", "5000 m", "7500 m"]);
 }
 
 #[test]

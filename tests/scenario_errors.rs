@@ -127,7 +127,7 @@ fn missing_required_key() {
         FILE,
         "bridge.span_length_m",
         "<missing>",
-        "a number from 1 to 300 m",
+        "a number from 1 to 1500 m",
     );
     let e = bridge_error(&with("youngs_modulus_pa", None), &[]);
     assert_input(
@@ -172,7 +172,7 @@ fn wrong_type() {
         FILE,
         "bridge.span_length_m",
         "\"32\"",
-        "a number from 1 to 300 m",
+        "a number from 1 to 1500 m",
     );
     let e = bridge_error(&with("layout", Some("3")), &[]);
     assert_input(&e, FILE, "bridge.layout", "3", "a string");
@@ -192,7 +192,7 @@ fn zero_negative_or_nan_length() {
             FILE,
             "bridge.span_length_m",
             shown,
-            "a number from 1 to 300 m",
+            "a number from 1 to 1500 m",
         );
     }
     let e = bridge_error(&with("span_length_m", Some("inf")), &[]);
@@ -201,7 +201,7 @@ fn zero_negative_or_nan_length() {
         FILE,
         "bridge.span_length_m",
         "inf",
-        "a number from 1 to 300 m",
+        "a number from 1 to 1500 m",
     );
     let e = bridge_error(&with("radius_m", Some("-100.0")), &[]);
     assert_input(&e, FILE, "bridge.radius_m", "-100.0", "or \"straight\"");
@@ -332,7 +332,7 @@ fn set_override_errors_name_set() {
         "--set",
         "bridge.span_length_m",
         "-5",
-        "a number from 1 to 300 m",
+        "a number from 1 to 1500 m",
     );
     assert!(!e.to_string().contains(FILE), "{e}");
     let e = bridge_error(BASE, &["bridge.spans=\"three\""]);

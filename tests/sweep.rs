@@ -283,10 +283,7 @@ fn resume_refuses_outputs_of_a_different_specification() {
         chunk: 5,
     };
     let err = run(&more, &opts, &Quiet).unwrap_err().to_string();
-    assert!(
-        err.contains("jobs.parquet") && err.contains("different sweep (another spec)"),
-        "{err}"
-    );
+    assert!(err.contains("holds the outputs of another sweep"), "{err}");
     // The same sweep resumes as a no-op.
     let s = run(&plan, &opts, &Quiet).unwrap();
     assert_eq!((s.computed, s.resumed), (0, 22));
@@ -389,7 +386,7 @@ fn killed_run_resumes_to_identical_tables() {
             }
             // The folder's lock, the parts folder's mark, and the chunk records (the marker
             // that a chunk's parts are complete, written after them).
-            if name == ".vbisweep.lock" || name == ".vbisweep" {
+            if name == ".vbisweep.lock" || name == ".vbisweep" || name == ".vbisweep.json" {
                 continue;
             }
             if let Some(c) = name
@@ -488,6 +485,7 @@ fn killed_run_resumes_to_identical_tables() {
     assert_eq!(
         names_in(&out),
         [
+            ".vbisweep.json",
             "bridge.parquet",
             "jobs.parquet",
             "manifest.json",

@@ -819,11 +819,8 @@ fn binary_exits_with_2_on_bad_options() {
     assert_exit_2(
         &o,
         &[
-            &format!(
-                "{}: holds the output of a different sweep (another spec)",
-                jobs.display()
-            ),
-            "use a new --out",
+            &format!("{}: holds the outputs of another sweep", out.display()),
+            "use another --out",
         ],
     );
     assert_eq!(std::fs::read(&jobs).unwrap(), before);

@@ -872,8 +872,13 @@ pub fn write_json_atomic(path: &Path, value: &serde_json::Value) -> Result<()> {
     let mut text = serde_json::to_vec_pretty(value)
         .map_err(|e| Error::output(path, format!("cannot serialize JSON: {e}")))?;
     text.push(b'\n');
+    write_bytes_atomic(path, &text)
+}
+
+/// Writes `bytes` to `path` atomically: temporary file, fsync, rename.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let (temp, mut file) = TempFile::create(path)?;
-    file.write_all(&text)
+    file.write_all(bytes)
         .map_err(|e| Error::output(&temp.target, format!("cannot write: {e}")))?;
     temp.commit(file)
 }

@@ -13,8 +13,9 @@ pub const MAX_OBSERVE_POINTS: usize = 1000;
 /// Largest arc angle of one span, rad: the deck is meshed with straight chords and each span
 /// read as a beam along the curve, which needs a small angle (0.5 rad is 28.6°).
 pub const MAX_SPAN_ANGLE_RAD: f64 = 0.5;
-/// Largest angle the whole deck may turn, rad (half a circle).
-pub const MAX_DECK_ANGLE_RAD: f64 = std::f64::consts::PI;
+/// Largest angle the whole deck may turn, rad (a full circle: beyond it the deck would run
+/// over itself).
+pub const MAX_DECK_ANGLE_RAD: f64 = 2.0 * std::f64::consts::PI;
 /// The self-weight deflection of a span, taken as a simple beam, must stay below L over this
 /// (real decks sag L/1000 or less under their weight; L/20 only refuses impossible sets of E,
 /// I and m that are each in range).

@@ -63,6 +63,18 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
     let i_lateral = r.ranged("i_lateral_m4")?;
     let torsion_constant = r.ranged("torsion_constant_m4")?;
     let torsional_mass = r.ranged_or("torsional_mass_kg_m", m * (i_vertical + i_lateral) / area)?;
+    if r.raw("torsional_mass_kg_m").is_none() {
+        // The default is derived; it must lie in the key's range too.
+        if let Some(range) = ranges::range_of("bridge.torsional_mass_kg_m") {
+            if !range.contains(torsional_mass) {
+                return Err(r.err(
+                    "torsional_mass_kg_m",
+                    format!("{torsional_mass:e} (derived: m (I_vertical + I_lateral) / A)"),
+                    &format!("{}: set torsional_mass_kg_m or area_m2", range.expected()),
+                ));
+            }
+        }
+    }
     let damping_ratio = r.ranged_or("damping_ratio", 0.02)?;
     // Each value may be in range and the deck still not carry itself: E, I and m together
     // must give a self-weight deflection of a simple span below L/20.
@@ -100,7 +112,8 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
             elements_per_span,
             &format!(
                 "at most {} frame elements in the whole deck (spans x elements_per_span = {} x \
-                 {elements_per_span} = {})",
+                 {elements_per_span} = {}; without the key, elements_per_span is ceil(L / 2 m): \
+                 set it lower)",
                 limits::MAX_ELEMENTS,
                 spans,
                 spans * elements_per_span
@@ -135,23 +148,25 @@ pub fn bridge_spec(doc: &Doc) -> Result<BridgeSpec> {
     })
 }
 
+/// What `bridge.radius_m` accepts, from its range.
+fn radius_expected() -> String {
+    let range = ranges::range_of("bridge.radius_m").map_or(String::new(), |r| r.doc());
+    format!("a radius in m ({range}), or \"straight\"")
+}
+
 /// The plan radius (`bridge.radius_m`): a number in its range, or `"straight"`. Each span's
 /// arc must stay a small angle (the deck is meshed with straight chords and read as a beam
-/// along the curve), and the whole deck may turn at most half a circle.
+/// along the curve), and the whole deck may turn at most a full circle.
 fn plan_radius(r: &SectionReader<'_>, spans: usize, span_length: f64) -> Result<Option<f64>> {
     let radius = match r.raw("radius_m") {
-        None => return Err(r.missing("radius_m", "a radius in m (100 to 1e6), or \"straight\"")),
+        None => return Err(r.missing("radius_m", &radius_expected())),
         Some(toml::Value::String(s)) if s == "straight" => return Ok(None),
         Some(toml::Value::String(s)) => {
-            return Err(r.err(
-                "radius_m",
-                format!("\"{s}\""),
-                "a radius in m (100 to 1e6), or \"straight\"",
-            ))
+            return Err(r.err("radius_m", format!("\"{s}\""), &radius_expected()))
         }
         Some(v) => r
             .ranged("radius_m")
-            .map_err(|_| r.err("radius_m", v, "a radius in m (100 to 1e6), or \"straight\""))?,
+            .map_err(|_| r.err("radius_m", v, &radius_expected()))?,
     };
     let span_angle = span_length / radius;
     if span_angle > limits::MAX_SPAN_ANGLE_RAD {
@@ -173,7 +188,7 @@ fn plan_radius(r: &SectionReader<'_>, spans: usize, span_length: f64) -> Result<
             radius,
             &format!(
                 "a radius of at least {:.1} m for {spans} spans of {span_length} m (the whole \
-                 deck turns at most pi rad, half a circle; here {deck_angle:.2} rad)",
+                 deck turns at most 2 pi rad, a full circle; here {deck_angle:.2} rad)",
                 spans as f64 * span_length / limits::MAX_DECK_ANGLE_RAD
             ),
         ));
@@ -241,7 +256,7 @@ pub struct Scenario {
 }
 
 /// Longest train accepted, m.
-pub const MAX_TRAIN_LENGTH_M: f64 = 1000.0;
+pub const MAX_TRAIN_LENGTH_M: f64 = 5000.0;
 
 /// Read the `[train]` table. `required` = false lets `modes` work on a bridge-only file
 /// (returns `Ok(None)` when the table is absent).

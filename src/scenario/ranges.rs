@@ -1,7 +1,9 @@
 //! The valid range of every numeric input key, in one table.
 //!
-//! The ranges are physical sanity bounds, not design rules: wide enough for any railway bridge
-//! and vehicle a user may model, narrow enough that a slip of the keyboard (`1e300`, a span of
+//! The ranges are physical sanity bounds, not design rules: wide enough for the railway bridges
+//! and vehicles a user may model (tram curves of 20 m, 1.5 km spans, tracks 20 m off a
+//! six-track deck's axis or below a deep truss's mid-depth, 400-wagon freight trains, 600 mm
+//! gauge), narrow enough that a slip of the keyboard (`1e300`, a span of
 //! a micrometre, a negative rail height of ten million metres) is refused before any job runs,
 //! with the range in the message. `sweeps/README.md` and the vehicle files' headers show the
 //! same ranges; a test keeps them equal to this table.
@@ -67,8 +69,8 @@ const fn r(key: &'static str, min: f64, max: f64, unit: &'static str) -> KeyRang
 /// special sweep key `train.s_b`.
 pub const SCENARIO_RANGES: &[KeyRange] = &[
     r("bridge.spans", 1.0, 100.0, "-"),
-    r("bridge.span_length_m", 1.0, 300.0, "m"),
-    r("bridge.radius_m", 100.0, 1e6, "m"),
+    r("bridge.span_length_m", 1.0, 1500.0, "m"),
+    r("bridge.radius_m", 20.0, 1e6, "m"),
     r("bridge.youngs_modulus_pa", 1e9, 1e12, "Pa"),
     r("bridge.poisson_ratio", 0.0, 0.49, "-"),
     r("bridge.shear_modulus_pa", 1e8, 1e12, "Pa"),
@@ -80,11 +82,11 @@ pub const SCENARIO_RANGES: &[KeyRange] = &[
     r("bridge.torsion_constant_m4", 1e-4, 1e4, "m⁴"),
     r("bridge.damping_ratio", 0.0, 0.2, "-"),
     r("bridge.elements_per_span", 1.0, 1000.0, "-"),
-    r("bridge.track_eccentricity_m", -5.0, 5.0, "m"),
-    r("bridge.rail_height_m", -5.0, 5.0, "m"),
+    r("bridge.track_eccentricity_m", -20.0, 20.0, "m"),
+    r("bridge.rail_height_m", -20.0, 20.0, "m"),
     r("train.speed_kmh", 1.0, 1000.0, "km/h"),
     r("train.s_b", 1e-3, 10.0, "-"),
-    r("train.cars", 1.0, 100.0, "-"),
+    r("train.cars", 1.0, 400.0, "-"),
     r("train.car_length_m", 1.0, 100.0, "m"),
     r("train.bogie_spacing_m", 0.5, 100.0, "m"),
     r("train.wheelbase_m", 0.1, 10.0, "m"),
@@ -130,7 +132,7 @@ pub const VEHICLE_RANGES: &[KeyRange] = &[
     r("geometry.h1_car_cg_above_secondary_m", 0.01, 3.0, "m"),
     r("geometry.h2_secondary_above_bogie_cg_m", 0.0, 2.0, "m"),
     r("geometry.h3_bogie_cg_above_wheelset_m", -1.0, 2.0, "m"),
-    r("geometry.contact_half_distance_m", 0.4, 1.0, "m"),
+    r("geometry.contact_half_distance_m", 0.3, 1.0, "m"),
     r("geometry.wheel_radius_m", 0.2, 1.0, "m"),
     r("geometry.car_length_m", 5.0, 100.0, "m"),
 ];

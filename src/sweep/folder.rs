@@ -5,8 +5,9 @@
 //! ```text
 //! DIR/jobs[.shard-K-of-N].parquet      final tables (jobs, bridge, vehicles, timings)
 //! DIR/manifest[.shard-K-of-N].json     what the run did, with the size and FNV-1a 64 of every output
+//! DIR/.vbisweep.json                   the folder's mark: the sweep (spec hash) and shard count it serves
 //! DIR/.vbisweep[.shard-K-of-N].lock    advisory lock, held while a run or merge works on DIR
-//! DIR/parts[.shard-K-of-N]/.vbisweep   the parts folder's mark: the sweep's spec hash
+//! DIR/parts[.shard-K-of-N]/.vbisweep   the parts folder's mark: the sweep's spec hash and chunk size
 //! DIR/parts[...]/TABLE-NNNNNN.parquet  the four tables of chunk NNNNNN
 //! DIR/parts[...]/chunk-NNNNNN.json     the chunk's record (job ids, sizes, checksums), written last
 //! DIR/histories/job-NNNNNN[-cars|-contact].parquet   time histories (`output.history`)
@@ -15,6 +16,10 @@
 //! A file is vbisweep's when it carries this sweep's spec (Parquet footer key `vbisweep.spec`
 //! or `vbisweep.spec_fnv1a64`, the manifest's `spec`) or when one of this sweep's records lists
 //! it. Anything else under these names is a user's, and a run refuses to touch it.
+//!
+//! The outputs of one folder share `histories/`, so a folder serves one sweep in one shard
+//! layout at a time (its mark says which): the shards of one array share it safely, because
+//! their jobs are disjoint, while another sweep or another shard count is refused.
 
 use super::plan::fnv1a64;
 use crate::error::{Error, Result};
@@ -39,6 +44,8 @@ pub struct Layout {
     pub dir: PathBuf,
     /// `""` or `.shard-K-of-N`.
     pub suffix: String,
+    /// N of the shard layout, 0 for an unsharded output.
+    pub shards: usize,
 }
 
 impl Layout {
@@ -51,7 +58,13 @@ impl Layout {
         Layout {
             dir: dir.to_path_buf(),
             suffix,
+            shards: shard.map_or(0, |(_, n)| n),
         }
+    }
+
+    /// The folder's mark.
+    pub fn folder_mark(&self) -> PathBuf {
+        self.dir.join(".vbisweep.json")
     }
 
     /// A final table, e.g. `DIR/bridge.shard-2-of-4.parquet`.
@@ -102,6 +115,85 @@ impl Layout {
     }
 }
 
+/// The text of a parts folder's mark: the spec hash and the jobs per chunk.
+pub fn parts_mark_text(spec_json: &str, chunk: usize) -> String {
+    format!("{} chunk={chunk}\n", spec_hash(spec_json))
+}
+
+/// Claim the folder of `layout` for this sweep and shard layout, or check an existing claim.
+/// `merge` passes `shards = None`: it writes no histories, so any layout of the same sweep
+/// will do. Refuses a folder claimed by another sweep (or layout) unless `replace`.
+pub fn claim_folder(
+    layout: &Layout,
+    spec_json: &str,
+    shards: Option<usize>,
+    replace: bool,
+) -> Result<()> {
+    let path = layout.folder_mark();
+    let want = serde_json::json!({
+        "spec_fnv1a64": spec_hash(spec_json),
+        "shards": shards.unwrap_or(layout.shards),
+    });
+    // A concurrent claim may be half-written for a moment: read it again briefly.
+    for _ in 0..50 {
+        match std::fs::read_to_string(&path) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                let text = format!("{want}\n");
+                match OpenOptions::new().write(true).create_new(true).open(&path) {
+                    Ok(mut f) => {
+                        return f
+                            .write_all(text.as_bytes())
+                            .map_err(|e| Error::io(&path, e))
+                    }
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                    Err(e) => return Err(Error::io(&path, e)),
+                }
+            }
+            Err(e) => return Err(Error::io(&path, e)),
+            Ok(text) => {
+                let Ok(have) = serde_json::from_str::<serde_json::Value>(&text) else {
+                    std::thread::sleep(std::time::Duration::from_millis(20));
+                    continue;
+                };
+                let same_sweep = have["spec_fnv1a64"] == want["spec_fnv1a64"];
+                let same_layout = shards.is_none() || have["shards"] == want["shards"];
+                if same_sweep && same_layout {
+                    return Ok(());
+                }
+                if replace {
+                    return crate::output::write_json_atomic(&path, &want);
+                }
+                let what = if same_sweep {
+                    format!(
+                        "this sweep in {} (this run: {})",
+                        shard_words(have["shards"].as_u64().unwrap_or(0)),
+                        shard_words(want["shards"].as_u64().unwrap_or(0))
+                    )
+                } else {
+                    "another sweep".to_string()
+                };
+                return Err(Error::output(
+                    &layout.dir,
+                    format!(
+                        "holds the outputs of {what} (its mark {} says so); the runs of one \
+                         folder share its histories/, so use another --out, or remove those \
+                         outputs and the mark",
+                        path.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Err(Error::output(&path, "is not a readable folder mark"))
+}
+
+fn shard_words(n: u64) -> String {
+    match n {
+        0 => "one unsharded output".to_string(),
+        n => format!("{n} shards"),
+    }
+}
+
 /// File name of part `name` of chunk `c`.
 pub fn part_name(name: &str, c: usize) -> String {
     format!("{name}-{c:06}.parquet")
@@ -114,7 +206,8 @@ pub fn history_stem(index: usize) -> String {
 
 /// Whether `name` is one of the names vbisweep writes in a parts folder.
 pub fn is_part_file(name: &str) -> bool {
-    let six = |s: &str| s.len() == 6 && s.bytes().all(|b| b.is_ascii_digit());
+    // At least six digits: `{:06}` widens past a million.
+    let six = |s: &str| s.len() >= 6 && s.bytes().all(|b| b.is_ascii_digit());
     if let Some(c) = name
         .strip_prefix("chunk-")
         .and_then(|r| r.strip_suffix(".json"))

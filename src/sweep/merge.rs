@@ -24,8 +24,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
         .iter()
         .map(FolderLock::acquire)
         .collect::<Result<_>>()?;
-    let merged_from: Vec<serde_json::Value> =
-        shards.iter().map(verify_shard).collect::<Result<_>>()?;
+    let merged_from: Vec<(PathBuf, serde_json::Value)> = shards
+        .iter()
+        .map(|l| verify_shard(l).map(|m| (l.dir.clone(), m)))
+        .collect::<Result<_>>()?;
     let md = common_metadata(&shards)?;
     let get = |k: &str| md.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
     let total: usize = get("vbisweep.total_jobs")
@@ -43,6 +45,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Vec<PathBuf>> 
     let _lock = FolderLock::acquire(&target)?;
     let spec = get("vbisweep.spec").unwrap_or_default();
     check_merge_target(&target, &spec, force)?;
+    super::folder::claim_folder(&target, &spec, None, force)?;
     let mut written = Vec::new();
     for name in TABLES {
         let path = target.table(name);
@@ -255,12 +258,20 @@ fn shard_layout(jobs_path: &Path) -> Layout {
         .file_name()
         .map(|f| f.to_string_lossy().to_string())
         .unwrap_or_default();
+    let suffix = name
+        .trim_start_matches("jobs")
+        .trim_end_matches(".parquet")
+        .to_string();
+    // `.shard-K-of-N`: N is the last number.
+    let shards = suffix
+        .rsplit("-of-")
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
     Layout {
         dir: jobs_path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-        suffix: name
-            .trim_start_matches("jobs")
-            .trim_end_matches(".parquet")
-            .to_string(),
+        suffix,
+        shards,
     }
 }
 
@@ -347,29 +358,38 @@ fn write_merged_manifest(
     spec: &str,
     total: usize,
     chunk: usize,
-    shards: &[serde_json::Value],
+    shards: &[(PathBuf, serde_json::Value)],
 ) -> Result<()> {
-    let sum = |k: &str| shards.iter().filter_map(|m| m[k].as_u64()).sum::<u64>();
+    let sum = |k: &str| {
+        shards
+            .iter()
+            .filter_map(|(_, m)| m[k].as_u64())
+            .sum::<u64>()
+    };
     let (failed, failures) = failures(&target.table("jobs"))?;
+    // The shards' histories are in their own folders; only those in `out` belong to it.
+    let here = std::fs::canonicalize(&target.dir).ok();
+    let histories: Vec<serde_json::Value> = shards
+        .iter()
+        .filter(|(dir, _)| std::fs::canonicalize(dir).ok() == here)
+        .flat_map(|(_, m)| m["histories"].as_array().cloned().unwrap_or_default())
+        .collect();
     let manifest = serde_json::json!({
         "vbisweep_version": env!("CARGO_PKG_VERSION"),
         "spec": serde_json::from_str::<serde_json::Value>(spec).unwrap_or_default(),
         "jobs_total": total,
         "jobs_in_this_output": total,
         "shard": serde_json::Value::Null,
-        "merged_shards": shards.iter().map(|m| m["shard"].clone()).collect::<Vec<_>>(),
+        "merged_shards": shards.iter().map(|(_, m)| m["shard"].clone()).collect::<Vec<_>>(),
         "computed_now": sum("computed_now"),
         "resumed": sum("resumed"),
         "failed": failed,
         "failures": failures,
         "chunk_jobs": chunk,
-        "wall_time_s": shards.iter().filter_map(|m| m["wall_time_s"].as_f64()).sum::<f64>(),
+        "wall_time_s": shards.iter().filter_map(|(_, m)| m["wall_time_s"].as_f64()).sum::<f64>(),
         "tables": TABLES.iter().map(|t| format!("{t}.parquet")).collect::<Vec<_>>(),
         "files": table_entries(target)?,
-        "histories": shards
-            .iter()
-            .flat_map(|m| m["histories"].as_array().cloned().unwrap_or_default())
-            .collect::<Vec<_>>(),
+        "histories": histories,
     });
     write_json_atomic(&target.manifest(), &manifest)
 }

@@ -174,7 +174,7 @@ impl Plan {
                     }
                 }
                 Err(e) => {
-                    job.error = Some(e.to_string());
+                    job.error = Some(portable_message(e, plan.spec.base.file()));
                     job.id = format!(
                         "{:016x}",
                         fnv1a64(format!("invalid:{:?}", job.values).as_bytes())
@@ -348,6 +348,32 @@ fn apply(doc: &mut Doc, assignments: &[(String, toml::Value, String)]) -> Result
         }
     }
     Ok(s_b)
+}
+
+/// A failed job's message, without the directory of the sweep file: the jobs table must not
+/// depend on the path the file was given by (`sweeps/x.toml`, `./sweeps/x.toml`, another
+/// working directory).
+fn portable_message(e: Error, base_file: &str) -> String {
+    match e {
+        Error::Input {
+            file,
+            key,
+            value,
+            expected,
+        } if file == base_file => {
+            let name = std::path::Path::new(&file)
+                .file_name()
+                .map_or(file.clone(), |n| n.to_string_lossy().to_string());
+            Error::Input {
+                file: name,
+                key,
+                value,
+                expected,
+            }
+            .to_string()
+        }
+        other => other.to_string(),
+    }
 }
 
 /// Stable id of a resolved scenario.

@@ -3,8 +3,8 @@
 //! a killed run that may be removed.
 
 use super::folder::{
-    first_mismatch, history_stem, is_part_file, is_temp_of, owner, refuse_unless_ours, spec_hash,
-    Layout, Owner, TABLES,
+    first_mismatch, history_stem, is_part_file, is_temp_of, owner, parts_mark_text,
+    refuse_unless_ours, spec_hash, Layout, Owner, TABLES,
 };
 use super::plan::{fnv1a64, Job};
 use crate::error::{Error, Result};
@@ -23,6 +23,22 @@ pub(super) struct Target<'a> {
     pub jobs: &'a [Job],
     /// The chunks of this output, counted from its first job.
     pub chunks: std::ops::Range<usize>,
+    /// Hash of the four tables' column names, types and nullability ([`schema_hash`]): parts
+    /// written by a build with other columns are not this run's.
+    pub schema: String,
+}
+
+/// Hash of the column names, types and nullability of `tables`.
+pub(super) fn schema_hash(tables: &[crate::output::Table]) -> String {
+    let sig: Vec<String> = tables
+        .iter()
+        .flat_map(|t| {
+            t.columns
+                .iter()
+                .map(|c| format!("{}:{}:{}", c.name, c.data.type_name(), c.valid.is_some()))
+        })
+        .collect();
+    format!("{:016x}", fnv1a64(sig.join(",").as_bytes()))
 }
 
 impl Target<'_> {
@@ -44,16 +60,21 @@ impl Target<'_> {
     }
 }
 
+/// The job number of a history file name (`job-NNNNNN...`, six digits or more).
+fn history_job(name: &str) -> Option<usize> {
+    let rest = name.strip_prefix("job-")?;
+    let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
+    (digits.len() >= 6).then(|| digits.parse().ok()).flatten()
+}
+
 /// Job numbers that have history files (`job-NNNNNN*.parquet`, or their temporaries) in `dir`.
 fn history_jobs(dir: &Path) -> BTreeSet<usize> {
     let mut set = BTreeSet::new();
     if let Ok(rd) = std::fs::read_dir(dir) {
         for e in rd.flatten() {
             let name = e.file_name().to_string_lossy().to_string();
-            if let Some(n) = name.strip_prefix("job-").and_then(|r| r.get(..6)) {
-                if let Ok(i) = n.parse::<usize>() {
-                    set.insert(i);
-                }
+            if let Some(i) = history_job(&name) {
+                set.insert(i);
             }
         }
     }
@@ -98,11 +119,23 @@ pub(super) fn check_folder(layout: &Layout, target: &Target<'_>, resume: bool) -
     let parts = layout.parts();
     if parts.exists() {
         let mark = std::fs::read_to_string(layout.parts_mark()).unwrap_or_default();
-        if mark.trim() != spec_hash(&target.spec) {
+        let want = parts_mark_text(&target.spec, target.chunk);
+        if mark.split_whitespace().next() != want.split_whitespace().next() {
             return Err(Error::output(
                 &parts,
                 "is not a parts folder of this sweep (its mark .vbisweep is missing or names \
                  another sweep); move it away or use a new --out",
+            ));
+        }
+        if mark.trim() != want.trim() {
+            return Err(Error::input(
+                "--chunk",
+                "chunk",
+                target.chunk,
+                format!(
+                    "the chunk size of the interrupted run ({}) to resume it",
+                    mark.trim().rsplit('=').next().unwrap_or("?")
+                ),
             ));
         }
         if !resume {
@@ -167,6 +200,23 @@ pub(super) fn verify_finished(layout: &Layout, target: &Target<'_>) -> Result<us
     let text = std::fs::read_to_string(&manifest_path).map_err(|e| Error::io(&manifest_path, e))?;
     let manifest: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| Error::output(&manifest_path, format!("is not valid JSON: {e}")))?;
+    let listed = manifest["files"].as_array().cloned().unwrap_or_default();
+    for t in TABLES {
+        let name = layout
+            .table(t)
+            .file_name()
+            .map(|f| f.to_string_lossy().to_string());
+        if !listed.iter().any(|e| e["name"].as_str() == name.as_deref()) {
+            return Err(Error::output(
+                &manifest_path,
+                format!(
+                    "does not list the checksum of {}, so the finished tables cannot be \
+                     verified; move the folder's tables and manifest away and run again",
+                    name.unwrap_or_default()
+                ),
+            ));
+        }
+    }
     for (key, dir) in [
         ("files", layout.dir.clone()),
         ("histories", layout.histories()),
@@ -202,10 +252,13 @@ fn chunk_problem(layout: &Layout, target: &Target<'_>, c: usize) -> Option<Strin
         && rec["spec_fnv1a64"].as_str() == Some(spec_hash(&target.spec).as_str())
         && rec["first_job"].as_u64() == jobs.first().map(|j| j.index as u64)
         && rec["jobs"].as_u64() == Some(jobs.len() as u64)
-        && rec["job_ids_fnv1a64"].as_str() == Some(target.ids_hash(c).as_str());
+        && rec["job_ids_fnv1a64"].as_str() == Some(target.ids_hash(c).as_str())
+        && rec["vbisweep_version"].as_str() == Some(env!("CARGO_PKG_VERSION"))
+        && rec["schema_fnv1a64"].as_str() == Some(target.schema.as_str());
     if !fields_match {
         return Some(format!(
-            "{} describes other jobs than chunk {c} of this sweep",
+            "{} describes other jobs than chunk {c} of this sweep (or comes from another \
+             build of vbisweep)",
             show(&record_path)
         ));
     }
@@ -295,15 +348,16 @@ pub(super) fn remove_leftover_temps(layout: &Layout, target: &Target<'_>) {
         .filter_map(|p| p.file_name().map(|f| f.to_string_lossy().to_string()))
         .collect();
     let jobs: BTreeSet<usize> = history_jobs(&layout.histories());
+    let (first, end) = (
+        target.jobs.first().map_or(0, |j| j.index),
+        target.jobs.last().map_or(0, |j| j.index + 1),
+    );
     let ours_history = |t: &str| {
-        t.strip_prefix("job-")
-            .and_then(|r| r.get(..6))
-            .and_then(|n| n.parse::<usize>().ok())
-            .is_some_and(|i| {
-                jobs.contains(&i)
-                    && target.output_jobs().any(|j| j.index == i)
-                    && history_files_names(i).iter().any(|n| n == t)
-            })
+        history_job(t).is_some_and(|i| {
+            jobs.contains(&i)
+                && (first..end).contains(&i)
+                && history_files_names(i).iter().any(|n| n == t)
+        })
     };
     let dirs: [(&Path, NameFilter<'_>); 3] = [
         (&layout.dir, &|t: &str| finals.iter().any(|f| f == t)),
@@ -338,20 +392,27 @@ fn history_files_names(index: usize) -> Vec<String> {
 pub(super) fn remove_parts(layout: &Layout) -> Option<String> {
     let parts = layout.parts();
     let rd = std::fs::read_dir(&parts).ok()?;
+    let mut others = Vec::new();
     for e in rd.flatten() {
         let name = e.file_name().to_string_lossy().to_string();
-        if is_part_file(&name) {
+        let temp_of_part = temp_target(&name).is_some_and(is_part_file);
+        if is_part_file(&name) || temp_of_part {
             let _ = std::fs::remove_file(e.path());
+        } else if e.path() != layout.parts_mark() {
+            others.push(name);
         }
     }
-    let _ = std::fs::remove_file(layout.parts_mark());
-    match std::fs::remove_dir(&parts) {
-        Ok(()) => None,
-        Err(_) => Some(format!(
-            "left {} in place: it holds files vbisweep did not write",
-            parts.display()
-        )),
+    if !others.is_empty() {
+        // The mark stays: the folder is still this output's parts folder.
+        return Some(format!(
+            "left {} in place: it holds files vbisweep did not write ({})",
+            parts.display(),
+            others.join(", ")
+        ));
     }
+    let _ = std::fs::remove_file(layout.parts_mark());
+    let _ = std::fs::remove_dir(&parts);
+    None
 }
 
 /// Whether a file at one of vbisweep's names was written by vbisweep (for any sweep).

@@ -5,7 +5,7 @@
 //! part files; `--resume` verifies them and computes the rest. The folder's names, marks and
 //! lock are in [`super::folder`]; what a run finds there is in [`super::resume`].
 
-use super::folder::{file_entry, first_mismatch, spec_hash, FolderLock, Layout};
+use super::folder::{file_entry, first_mismatch, parts_mark_text, spec_hash, FolderLock, Layout};
 use super::plan::{Job, Plan};
 use super::resume::{self, Target};
 use super::tables::{chunk_tables, empty_table, write_histories};
@@ -161,8 +161,7 @@ fn prepare_parts(layout: &Layout, mark: &str) -> Result<()> {
     let parts = layout.parts();
     std::fs::create_dir_all(&parts).map_err(|e| out_dir_error(&parts, &e))?;
     if !layout.parts_mark().exists() {
-        std::fs::write(layout.parts_mark(), format!("{mark}\n"))
-            .map_err(|e| Error::io(layout.parts_mark(), e))?;
+        crate::output::write_bytes_atomic(&layout.parts_mark(), mark.as_bytes())?;
     }
     Ok(())
 }
@@ -190,6 +189,8 @@ fn write_chunk(
         "first_job": jobs.first().map(|j| j.index),
         "jobs": jobs.len(),
         "job_ids_fnv1a64": target.ids_hash(c),
+        "vbisweep_version": env!("CARGO_PKG_VERSION"),
+        "schema_fnv1a64": target.schema,
         "files": files,
         "histories": histories,
     });
@@ -338,10 +339,12 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
         chunk,
         jobs,
         chunks: 0..jobs.len().div_ceil(chunk),
+        schema: resume::schema_hash(&super::tables::chunk_tables(plan, &[], &[])),
     };
     let layout = Layout::new(&opts.out, opts.shard);
     std::fs::create_dir_all(&layout.dir).map_err(|e| out_dir_error(&layout.dir, &e))?;
     let _lock = FolderLock::acquire(&layout)?;
+    super::folder::claim_folder(&layout, &target.spec, Some(layout.shards), false)?;
     resume::check_folder(&layout, &target, opts.resume)?;
     resume::remove_leftover_temps(&layout, &target);
     let md = metadata(plan, chunk, opts.shard);
@@ -353,7 +356,7 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
     let (todo, resumed) = if finished {
         (Vec::new(), resume::verify_finished(&layout, &target)?)
     } else {
-        prepare_parts(&layout, &spec_hash(&target.spec))?;
+        prepare_parts(&layout, &parts_mark_text(&target.spec, chunk))?;
         resume::pending_chunks(&layout, &target, &mut warnings)?
     };
     for w in &warnings {
@@ -369,11 +372,25 @@ pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<Ru
     progress.finish();
 
     let tables: Vec<PathBuf> = TABLES.iter().map(|t| layout.table(t)).collect();
-    let histories = if finished {
-        finished_histories(&layout)
-    } else {
-        write_finals(plan, &layout, &target, &md)?
-    };
+    if finished {
+        // Verified and complete: its manifest stays as the run that wrote it left it (a kill
+        // after the manifest may have left the parts behind).
+        let (failed, _) = failures(&layout.table("jobs"))?;
+        if let Some(w) = resume::remove_parts(&layout) {
+            progress.warn(&w);
+            warnings.push(w);
+        }
+        return Ok(RunSummary {
+            jobs: shard_jobs,
+            computed,
+            resumed,
+            failed,
+            wall_s: t0.elapsed().as_secs_f64(),
+            tables,
+            warnings,
+        });
+    }
+    let histories = write_finals(plan, &layout, &target, &md)?;
 
     let (failed, failures) = failures(&layout.table("jobs"))?;
     let wall_s = t0.elapsed().as_secs_f64();
@@ -424,15 +441,6 @@ pub(super) fn table_entries(layout: &Layout) -> Result<Vec<serde_json::Value>> {
         .collect()
 }
 
-/// The histories' records of a finished output (kept from its manifest).
-fn finished_histories(layout: &Layout) -> Vec<serde_json::Value> {
-    std::fs::read_to_string(layout.manifest())
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|m| m["histories"].as_array().cloned())
-        .unwrap_or_default()
-}
-
 /// Most failed jobs a manifest lists.
 const LISTED_FAILURES: usize = 1000;
 
@@ -480,16 +488,23 @@ pub fn holds_other_sweep(plan: &Plan, out: &Path) -> bool {
         .finals()
         .iter()
         .any(|p| p.exists() && super::folder::owner(p, &spec) == super::folder::Owner::OtherSweep);
-    let other_parts =
-        std::fs::read_to_string(layout.parts_mark()).is_ok_and(|m| m.trim() != spec_hash(&spec));
-    other_table || other_parts
+    let hash = spec_hash(&spec);
+    let other_parts = std::fs::read_to_string(layout.parts_mark())
+        .is_ok_and(|m| m.split_whitespace().next() != Some(hash.as_str()));
+    let other_mark = std::fs::read_to_string(layout.folder_mark())
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|m| m["spec_fnv1a64"].as_str() != Some(hash.as_str()));
+    other_table || other_parts || other_mark
 }
 
 /// Remove the outputs vbisweep wrote for an unsharded sweep in `out`, and nothing else: its
-/// tables and manifest, its parts folder, its history files (a user's files there stay, and
-/// so do files that vbisweep cannot recognise as its own).
+/// tables and manifest, its parts folder, and (when the folder serves an unsharded sweep) its
+/// history files and the folder's mark. A user's files stay, and so do files vbisweep cannot
+/// recognise as its own. Takes the folder's lock: a run at work there is not disturbed.
 pub fn clear_sweep_outputs(out: &Path) -> Result<()> {
     let layout = Layout::new(out, None);
+    let _lock = FolderLock::acquire(&layout)?;
     let rm = |p: &Path| match std::fs::remove_file(p) {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Error::io(p, e)),
         _ => Ok(()),
@@ -501,6 +516,13 @@ pub fn clear_sweep_outputs(out: &Path) -> Result<()> {
     }
     if layout.parts_mark().exists() {
         let _ = resume::remove_parts(&layout);
+    }
+    let unsharded_folder = std::fs::read_to_string(layout.folder_mark())
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_none_or(|m| m["shards"].as_u64() == Some(0));
+    if !unsharded_folder {
+        return Ok(());
     }
     if let Ok(rd) = std::fs::read_dir(layout.histories()) {
         for e in rd.flatten() {
@@ -514,7 +536,7 @@ pub fn clear_sweep_outputs(out: &Path) -> Result<()> {
         }
     }
     let _ = std::fs::remove_dir(layout.histories());
-    Ok(())
+    rm(&layout.folder_mark())
 }
 
 fn metadata(plan: &Plan, chunk: usize, shard: Option<(usize, usize)>) -> Vec<(String, String)> {

@@ -318,6 +318,7 @@ pub(super) fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> 
     let mut vix = Vec::new();
     let mut vids = Vec::new();
     let mut vcar = Vec::new();
+    let mut vlift = Vec::new();
     let vnames = [
         "peak_car_accel_lateral_m_s2",
         "peak_car_accel_vertical_m_s2",
@@ -340,6 +341,7 @@ pub(super) fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> 
                 vix.push(j.index as u64);
                 vids.push(j.id.clone());
                 vcar.push(c.car as i64);
+                vlift.push(c.wheel_lift_off);
                 let vals = [
                     c.peak_car_accel_lateral_m_s2,
                     c.peak_car_accel_vertical_m_s2,
@@ -368,6 +370,7 @@ pub(super) fn chunk_tables(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> 
     for (n, c) in vnames.iter().zip(vcols) {
         vt.push_f64_or_null(*n, c);
     }
+    vt.push("wheel_lift_off", ColumnData::Bool(vlift));
 
     let mut tt = Table::new();
     tt.push(
