@@ -14,6 +14,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
+pub mod slurm;
+
 /// Set once standard output has been found closed (a reader that went away).
 static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
@@ -140,6 +142,36 @@ pub enum Command {
         #[arg(long, default_value_t = 3)]
         samples: usize,
     },
+    /// Write a ready Slurm job array for a sweep (one shard per task, the shard count written
+    /// into the script) and a merge job to run after it, sized from the plan; print the two
+    /// commands that submit them.
+    Slurm {
+        /// Sweep.
+        #[command(flatten)]
+        sweep: SweepArgs,
+        /// Output directory of the sweep (the scripts go to DIR/slurm/).
+        #[arg(long)]
+        out: PathBuf,
+        /// Array tasks (shards).
+        #[arg(long)]
+        tasks: usize,
+        /// CPUs per task (worker threads of each shard).
+        #[arg(long, default_value_t = 1)]
+        cpus: usize,
+        /// Memory per task (Slurm syntax, e.g. 4G; default 512 MB + 512 MB per CPU).
+        #[arg(long)]
+        mem: Option<String>,
+        /// Time limit per task (Slurm syntax; default: twice the estimate from sampled jobs,
+        /// plus 10 minutes).
+        #[arg(long)]
+        time: Option<String>,
+        /// Slurm partition.
+        #[arg(long)]
+        partition: Option<String>,
+        /// Jobs per chunk.
+        #[arg(long, default_value_t = crate::sweep::runner::DEFAULT_CHUNK)]
+        chunk: usize,
+    },
     /// Merge shard outputs into one set of tables.
     Merge {
         /// Directories holding shard tables.
@@ -236,6 +268,26 @@ pub fn run(cli: Cli) -> Result<i32> {
             quiet,
         } => cmd_run(&sweep, out, threads, resume, shard, chunk, quiet),
         Command::Plan { sweep, samples } => cmd_plan(&sweep, samples),
+        Command::Slurm {
+            sweep,
+            out,
+            tasks,
+            cpus,
+            mem,
+            time,
+            partition,
+            chunk,
+        } => {
+            let req = slurm::SlurmRequest {
+                tasks,
+                cpus,
+                mem,
+                time,
+                partition,
+                chunk,
+            };
+            cmd_slurm(&sweep, &out, &req)
+        }
         Command::Plot(args) => crate::plot::cli::run(&args),
         Command::Report {
             root,
@@ -611,15 +663,17 @@ fn shard_from_slurm() -> Result<Option<(usize, usize)>> {
         return Ok(None);
     };
     let min = std::env::var("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|_| "0".to_string());
+    let step = std::env::var("SLURM_ARRAY_TASK_STEP").unwrap_or_else(|_| "1".to_string());
     let whole = |name: &str, v: &str| {
         v.trim().parse::<usize>().map_err(|_| {
             crate::Error::input(name, "shard", v, "a whole number (from a Slurm job array)")
         })
     };
-    let (id_n, count_n, min_n) = (
+    let (id_n, count_n, min_n, step_n) = (
         whole("SLURM_ARRAY_TASK_ID", &id)?,
         whole("SLURM_ARRAY_TASK_COUNT", &count)?,
         whole("SLURM_ARRAY_TASK_MIN", &min)?,
+        whole("SLURM_ARRAY_TASK_STEP", &step)?.max(1),
     );
     if !(1..=limits::MAX_SHARDS).contains(&count_n) {
         return Err(crate::Error::input(
@@ -629,7 +683,11 @@ fn shard_from_slurm() -> Result<Option<(usize, usize)>> {
             format!("an array of 1 to {} tasks", limits::MAX_SHARDS),
         ));
     }
-    let k = id_n.checked_sub(min_n).map(|d| d + 1);
+    // Task ids MIN, MIN + STEP, ... (an array `--array=0-14:2`) are shards 1, 2, ...
+    let k = id_n
+        .checked_sub(min_n)
+        .filter(|d| d % step_n == 0)
+        .map(|d| d / step_n + 1);
     match k {
         Some(k) if k <= count_n && (1..=limits::MAX_SHARDS).contains(&count_n) => {
             Ok(Some((k, count_n)))
@@ -687,6 +745,37 @@ fn cmd_run(
         out.display()
     );
     Ok(if summary.failed > 0 { 3 } else { 0 })
+}
+
+fn cmd_slurm(sa: &SweepArgs, out: &std::path::Path, req: &slurm::SlurmRequest) -> Result<i32> {
+    if !(1..=limits::MAX_CHUNK).contains(&req.chunk) {
+        return Err(crate::Error::input(
+            "--chunk",
+            "chunk",
+            req.chunk,
+            format!("a number of jobs per chunk from 1 to {}", limits::MAX_CHUNK),
+        ));
+    }
+    let plan = sa.plan()?;
+    let s = slurm::write_scripts(sa, &plan, out, req)?;
+    outln!(
+        "{}: {} jobs in {} array tasks of {} CPU(s), {} and {} each",
+        sa.scenario.file.display(),
+        plan.jobs.len(),
+        req.tasks,
+        req.cpus,
+        s.mem,
+        s.time
+    );
+    outln!("{:>6} {:>8} {:>12}", "task", "jobs", "work share");
+    for (k, (jobs, share)) in s.jobs_per_task.iter().zip(&s.work_share).enumerate() {
+        outln!("{:>6} {:>8} {:>11.1}%", k + 1, jobs, 100.0 * share);
+    }
+    outln!("wrote {} and {}", s.array.display(), s.merge.display());
+    outln!("submit:");
+    outln!("  jid=$(sbatch --parsable {})", s.array.display());
+    outln!("  sbatch --dependency=afterok:$jid {}", s.merge.display());
+    Ok(0)
 }
 
 fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
