@@ -6,13 +6,20 @@
 //!
 //! | model and form | work per step |
 //! |---|---|
-//! | moving forces, modal | n (a + p): n modes, a axles, p observation points |
+//! | moving forces, modal | n (a + 7 p): n modes, a axles, p observation points |
 //! | moving forces, FE | 2 N b²: N free DOFs, half-bandwidth b = 11 (banded solve) |
-//! | cars, modal | c (864 n + 72 n²) + n³/3: per car the coupling Bᵀ(S₀B + S₁B′ + S₂B″) with 12 × n contact rows, plus the dense solve |
+//! | cars, modal | c (864 n + 72 n²) + n³/3 + 7 n p: per car the coupling Bᵀ(S₀B + S₁B′ + S₂B″) with 12 × n contact rows, the dense solve, the points |
 //! | cars, FE | 2 N b² + c · 31² · 12 (the banded solve and each car's condensation) |
 //!
-//! with c cars (at most those on the deck, taken as all). A job that cannot run costs one
-//! step of one unit. Only the ratios matter: they decide where the shard boundaries fall. The
+//! with c cars (at most those on the deck, taken as all). The factor 7 on the points (each
+//! reads displacements, accelerations and static references) was fitted to the Sec. 4.3
+//! moving-force sweep, whose time per step grows 1 : 1.96 : 3.13 from 3 to 5 to 7 spans
+//! (n = 20/34/48 modes, p = 3/5/7 midspans, 60 axles) where n (a + 7 p) gives 1 : 1.97 : 3.13.
+//! Plus [`STEP_OVERHEAD`] per step (the
+//! Newmark update and the observation) and [`JOB_OVERHEAD`] per job (resolving the scenario,
+//! building the train, reducing and writing the rows): measured here, a job of ten steps costs
+//! about as much as one of a hundred, so without the constant a shard of many short jobs ran
+//! three times longer than one of few long jobs. A job that cannot run costs the overhead. Only the ratios matter: they decide where the shard boundaries fall. The
 //! estimate depends on the plan alone, so every array task computes the same shards.
 
 use super::plan::Job;
@@ -22,6 +29,11 @@ use crate::solver::{BridgeForm, PreparedBridge};
 
 /// Half-bandwidth of the banded bridge matrices (node-by-node numbering).
 const HALF_BANDWIDTH: f64 = 11.0;
+/// Work of one step besides the model terms, in the same units.
+pub const STEP_OVERHEAD: f64 = 50.0;
+/// Work of one job besides its steps: about 15 µs of a release build here, where one unit is
+/// about 1.5 ns (a Sec. 4.1 moving-force job: 9e5 units, 1.6 ms).
+pub const JOB_OVERHEAD: f64 = 1e4;
 
 /// Estimated work of one job (see the module docs).
 pub fn job_cost(sc: &Scenario, pb: &PreparedBridge) -> f64 {
@@ -32,12 +44,14 @@ pub fn job_cost(sc: &Scenario, pb: &PreparedBridge) -> f64 {
     let cars = sc.train.cars as f64;
     let banded = 2.0 * dofs * HALF_BANDWIDTH * HALF_BANDWIDTH;
     let per_step = match (sc.vehicle.model, sc.solver.form) {
-        (VehicleModel::MovingForce, BridgeForm::Modal) => n * (4.0 * cars + points),
+        (VehicleModel::MovingForce, BridgeForm::Modal) => n * (4.0 * cars + 7.0 * points),
         (VehicleModel::MovingForce, BridgeForm::Fe) => banded,
-        (_, BridgeForm::Modal) => cars * (864.0 * n + 72.0 * n * n) + n * n * n / 3.0,
+        (_, BridgeForm::Modal) => {
+            cars * (864.0 * n + 72.0 * n * n) + n * n * n / 3.0 + 7.0 * n * points
+        }
         (_, BridgeForm::Fe) => banded + cars * 31.0 * 31.0 * 12.0,
     };
-    (steps * per_step).max(1.0)
+    steps * (per_step + STEP_OVERHEAD) + JOB_OVERHEAD
 }
 
 /// The jobs of shard `k` of `n` (1-based): a contiguous range whose estimated work is as

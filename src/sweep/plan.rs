@@ -163,7 +163,7 @@ impl Plan {
                 values,
                 group: None,
                 error: None,
-                cost: 1.0,
+                cost: super::cost::JOB_OVERHEAD,
             };
             match plan.resolve_with_groups(&job, &mut group_of) {
                 Ok((sc, g)) => {
