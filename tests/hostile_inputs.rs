@@ -1353,6 +1353,39 @@ fn cases() -> Vec<Case> {
         .want(&["nodir/sub/h.parquet"]),
     );
 
+    v.push(
+        case(
+            "path: --history not a .parquet file",
+            &["simulate", "base.toml", "--history", "h.txt"],
+        )
+        .want(&["--history", "h.txt", "ending in .parquet"]),
+    );
+    v.push(
+        case(
+            "path: --history under a regular file",
+            &["simulate", "base.toml", "--history", "afile/h.parquet"],
+        )
+        .file("afile", "x")
+        .want(&["--history", "afile/h.parquet", "existing directory"]),
+    );
+    v.push(
+        case(
+            "plot: a file as the run folder",
+            &[
+                "plot",
+                "afile",
+                "--x",
+                "speed_kmh",
+                "--y",
+                "steps",
+                "-o",
+                "p.svg",
+            ],
+        )
+        .file("afile", "x")
+        .want(&["afile", "a directory"]),
+    );
+
     // --- merge -------------------------------------------------------------------------------
     v.push(case("merge: missing folder", &["merge", "nodir"]).want(&["nodir", "No such file"]));
     v.push(
@@ -1451,7 +1484,7 @@ fn cases() -> Vec<Case> {
             "plot: missing folder",
             &["plot", "nodir", "--x", "a", "--y", "b", "-o", "x.svg"],
         )
-        .want(&["nodir", "no sweep tables"]),
+        .want(&["nodir", "a directory"]),
     );
     v.push(
         case(

@@ -495,6 +495,9 @@ fn cmd_modes(sa: &ScenarioArgs, count: usize, cutoff_hz: Option<f64>, json: bool
 }
 
 fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>) -> Result<i32> {
+    if let Some(path) = history {
+        check_history_path(path)?;
+    }
     let doc = sa.load()?;
     let sc = scenario::resolve(&doc)?;
     let in_file = |e: crate::Error| e.in_source(doc.file());
@@ -606,6 +609,25 @@ fn cmd_simulate(sa: &ScenarioArgs, json: bool, history: Option<&std::path::Path>
         );
     }
     Ok(0)
+}
+
+/// `simulate --history PATH`: a `.parquet` path in an existing directory (the car and contact
+/// histories go beside it), checked before the job runs.
+fn check_history_path(path: &std::path::Path) -> Result<()> {
+    let bad = |expected: &str| {
+        crate::Error::input("--history", "history", path.display(), expected.to_string())
+    };
+    if path.extension().is_none_or(|e| e != "parquet") {
+        return Err(bad("a file name ending in .parquet"));
+    }
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => std::path::Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(bad("a file in an existing directory"));
+    }
+    Ok(())
 }
 
 struct Bar(ProgressBar);

@@ -83,6 +83,14 @@ impl PlotArgs {
 
 /// Runs `vbisweep plot`; returns the exit code.
 pub fn run(args: &PlotArgs) -> Result<i32> {
+    if !args.dir.is_dir() {
+        return Err(crate::Error::input(
+            "DIR",
+            "dir",
+            args.dir.display(),
+            "the output folder of a vbisweep run (a directory)",
+        ));
+    }
     let spec = args.spec()?;
     let summary = plot(&spec)?;
     if summary.skipped_failed > 0 {
