@@ -214,68 +214,6 @@ impl SectionReader<'_> {
         Ok(x)
     }
 
-    /// Required finite number.
-    pub fn f64_req(&self, k: &str) -> Result<f64> {
-        match self.raw(k) {
-            None => Err(self.missing(k, "a number")),
-            Some(v) => self.as_f64(k, v, "a finite number"),
-        }
-    }
-
-    /// Optional finite number with a default.
-    pub fn f64_or(&self, k: &str, default: f64) -> Result<f64> {
-        match self.raw(k) {
-            None => Ok(default),
-            Some(v) => self.as_f64(k, v, "a finite number"),
-        }
-    }
-
-    /// Optional finite number.
-    pub fn f64_opt(&self, k: &str) -> Result<Option<f64>> {
-        match self.raw(k) {
-            None => Ok(None),
-            Some(v) => self.as_f64(k, v, "a finite number").map(Some),
-        }
-    }
-
-    /// Required positive finite number.
-    pub fn positive(&self, k: &str) -> Result<f64> {
-        match self.raw(k) {
-            None => Err(self.missing(k, "a positive number")),
-            Some(v) => {
-                let x = self.as_f64(k, v, "a positive finite number")?;
-                if x > 0.0 {
-                    Ok(x)
-                } else {
-                    Err(self.err(k, v, "a positive finite number"))
-                }
-            }
-        }
-    }
-
-    /// Optional positive finite number with a default.
-    pub fn positive_or(&self, k: &str, default: f64) -> Result<f64> {
-        if self.raw(k).is_none() {
-            return Ok(default);
-        }
-        self.positive(k)
-    }
-
-    /// Optional non-negative finite number with a default.
-    pub fn non_negative_or(&self, k: &str, default: f64) -> Result<f64> {
-        match self.raw(k) {
-            None => Ok(default),
-            Some(v) => {
-                let x = self.as_f64(k, v, "a finite number >= 0")?;
-                if x >= 0.0 {
-                    Ok(x)
-                } else {
-                    Err(self.err(k, v, "a finite number >= 0"))
-                }
-            }
-        }
-    }
-
     /// The documented range of key `k` of this table (see [`super::ranges`]).
     fn range(&self, k: &str) -> Result<&'static KeyRange> {
         let key = self.key(k);
@@ -340,29 +278,6 @@ impl SectionReader<'_> {
             ));
         }
         self.ranged_count_or(k, 0)
-    }
-
-    fn as_usize(&self, k: &str, v: &toml::Value) -> Result<usize> {
-        match v {
-            toml::Value::Integer(i) if *i >= 0 => Ok(*i as usize),
-            _ => Err(self.err(k, v, "a non-negative whole number")),
-        }
-    }
-
-    /// Required non-negative integer.
-    pub fn usize_req(&self, k: &str) -> Result<usize> {
-        match self.raw(k) {
-            None => Err(self.missing(k, "a whole number")),
-            Some(v) => self.as_usize(k, v),
-        }
-    }
-
-    /// Optional non-negative integer with a default.
-    pub fn usize_or(&self, k: &str, default: usize) -> Result<usize> {
-        match self.raw(k) {
-            None => Ok(default),
-            Some(v) => self.as_usize(k, v),
-        }
     }
 
     /// Optional string with a default.
