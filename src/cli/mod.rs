@@ -770,14 +770,7 @@ fn cmd_run(
 }
 
 fn cmd_slurm(sa: &SweepArgs, out: &std::path::Path, req: &slurm::SlurmRequest) -> Result<i32> {
-    if !(1..=limits::MAX_CHUNK).contains(&req.chunk) {
-        return Err(crate::Error::input(
-            "--chunk",
-            "chunk",
-            req.chunk,
-            format!("a number of jobs per chunk from 1 to {}", limits::MAX_CHUNK),
-        ));
-    }
+    limits::check_chunk(req.chunk)?;
     let plan = sa.plan()?;
     let s = slurm::write_scripts(sa, &plan, out, req)?;
     outln!(

@@ -39,6 +39,19 @@ pub const MAX_PLAN_SAMPLES: usize = 100;
 /// Shards of one sweep (`--shard K/N`).
 pub const MAX_SHARDS: usize = 100_000;
 
+/// Refuse a `--chunk` outside 1 to [`MAX_CHUNK`] jobs (run and slurm read it alike).
+pub fn check_chunk(chunk: usize) -> Result<()> {
+    if (1..=MAX_CHUNK).contains(&chunk) {
+        return Ok(());
+    }
+    Err(Error::input(
+        "--chunk",
+        "chunk",
+        chunk,
+        format!("a number of jobs per chunk from 1 to {MAX_CHUNK}"),
+    ))
+}
+
 /// The cores of this machine (1 if unknown).
 pub fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())

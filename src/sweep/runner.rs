@@ -145,15 +145,7 @@ fn check_options(opts: &RunOptions) -> Result<()> {
             ),
         ));
     }
-    if !(1..=limits::MAX_CHUNK).contains(&opts.chunk) {
-        return Err(Error::input(
-            "--chunk",
-            "chunk",
-            opts.chunk,
-            format!("a number of jobs per chunk from 1 to {}", limits::MAX_CHUNK),
-        ));
-    }
-    Ok(())
+    limits::check_chunk(opts.chunk)
 }
 
 /// Create the parts folder with its mark (the spec hash), or check an existing mark.
