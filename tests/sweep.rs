@@ -246,6 +246,48 @@ fn resume_refuses_outputs_of_a_different_specification() {
     assert!(!holds_other_sweep(&more, &out));
 }
 
+/// A kill between the creation of the parts folder and its mark leaves an empty folder (or
+/// one with the mark's temporary file): the next run takes it over instead of refusing it.
+#[test]
+fn an_unmarked_empty_parts_folder_is_taken_over() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plan = plan_of("sec41_small.toml");
+    let reference = tmp.path().join("reference");
+    run_lib(&plan, &reference, 1, 4);
+    for leftover in [None, Some(".vbisweep.4242.0.tmp")] {
+        let out = tmp.path().join(format!("killed-{}", leftover.is_some()));
+        fs::create_dir_all(out.join("parts")).unwrap();
+        if let Some(name) = leftover {
+            fs::write(out.join("parts").join(name), "half a mark").unwrap();
+        }
+        run_lib(&plan, &out, 1, 4);
+        for t in ["jobs", "bridge", "vehicles"] {
+            let name = format!("{t}.parquet");
+            assert_eq!(
+                fs::read(out.join(&name)).unwrap(),
+                fs::read(reference.join(&name)).unwrap()
+            );
+        }
+        assert!(!out.join("parts").exists());
+    }
+    // A parts folder with anything else in it is still refused.
+    let out = tmp.path().join("foreign");
+    fs::create_dir_all(out.join("parts")).unwrap();
+    fs::write(out.join("parts/notes.txt"), "mine").unwrap();
+    let opts = RunOptions {
+        out: out.clone(),
+        threads: 1,
+        resume: true,
+        shard: None,
+        chunk: 4,
+    };
+    assert!(run(&plan, &opts, &Quiet).is_err());
+    assert_eq!(
+        fs::read_to_string(out.join("parts/notes.txt")).unwrap(),
+        "mine"
+    );
+}
+
 /// `vbisweep run` killed with SIGKILL mid-sweep leaves only complete Parquet files (or *.tmp
 /// leftovers); `--resume` completes it to tables byte-identical to an uninterrupted run's.
 #[test]

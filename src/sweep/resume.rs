@@ -106,7 +106,7 @@ pub(super) fn check_folder(layout: &Layout, target: &Target<'_>, resume: bool) -
         ));
     }
     let parts = layout.parts();
-    if parts.exists() {
+    if parts.exists() && !unmarked_new_parts(layout) {
         let mark = std::fs::read_to_string(layout.parts_mark()).unwrap_or_default();
         let want = parts_mark_text(&target.spec, target.chunk);
         if mark.split_whitespace().next() != want.split_whitespace().next() {
@@ -157,6 +157,28 @@ pub(super) fn check_folder(layout: &Layout, target: &Target<'_>, resume: bool) -
         }
     }
     Ok(())
+}
+
+/// Whether the parts folder holds nothing but, at most, a temporary file of its mark: what a
+/// kill between the folder's creation and its mark leaves. It holds nothing to keep; the
+/// temporary file is removed, and the run marks the folder as its own.
+fn unmarked_new_parts(layout: &Layout) -> bool {
+    let mark = layout.parts_mark();
+    let mark_name = mark.file_name().map(|n| n.to_string_lossy().to_string());
+    let Ok(entries) = std::fs::read_dir(layout.parts()) else {
+        return false;
+    };
+    let entries: Vec<std::path::PathBuf> = entries.flatten().map(|e| e.path()).collect();
+    let only_temps = entries.iter().all(|p| {
+        let name = p.file_name().map(|n| n.to_string_lossy().to_string());
+        matches!((name, &mark_name), (Some(n), Some(m)) if super::folder::is_temp_of(&n, m))
+    });
+    if only_temps {
+        for p in &entries {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    only_temps
 }
 
 /// Check that the finished tables of `layout` are this sweep's, complete and unchanged since
