@@ -95,6 +95,28 @@ jobs3=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['jobs_in
     "$out/manifest.shard-3-of-4.json")
 [[ $line == "$jobs3 jobs (0 computed, $jobs3 resumed)"* ]] || fail "resubmitted task 3: $line"
 echo "slurm test: task 3 resubmitted alone: $line"
+
+# A refined sweep: the array computes the coarse grid, the follow-up job merges it and runs
+# the refinement rounds; its tables equal those of one unsharded refined run.
+refine_args=(--refine "train.speed_kmh=impact_factor_vertical,impact_factor_radial:0.25")
+"$bin" run "$sweep" --out "$work/refined-reference" --chunk 16 --quiet "${refine_args[@]}"
+rout=$work/refined
+"$bin" slurm "$sweep" --out "$rout" --tasks 2 --cpus 1 --chunk 16 "${refine_args[@]}"
+grep -q -- '--refine' "$rout/slurm/merge.sbatch" || fail "the follow-up job does not refine"
+rjid=$(sbatch --parsable "$rout/slurm/array.sbatch") || fail "sbatch of the refined array"
+rmid=$(sbatch --parsable --dependency=afterok:"$rjid" "$rout/slurm/merge.sbatch") ||
+    fail "sbatch of the refinement job"
+wait_gone "$rjid" 600
+wait_gone "$rmid" 600
+grep -qE "^JobId=$rmid .*JobState=COMPLETED" "$VBISWEEP_SLURM_JOBCOMP" ||
+    fail "the refinement job did not complete: $(cat "$rout/slurm/merge.log" 2>/dev/null)"
+for t in jobs bridge vehicles; do
+    cmp "$work/refined-reference/$t.parquet" "$rout/$t.parquet" ||
+        fail "refined $t.parquet differs from the unsharded refined run"
+done
+rjobs=$(python3 -c "import json,sys; m=json.load(open(sys.argv[1])); print(m['jobs_per_round'])" \
+    "$rout/manifest.json")
+echo "slurm test: refined sweep on 2 tasks and a follow-up job, jobs per round $rjobs, tables byte-identical"
 trap - EXIT
 slurm_local_down
 rm -rf "$work"

@@ -99,6 +99,11 @@ pub struct SweepArgs {
     /// Add an axis: `--axis key=from:to:step` or `--axis key=a,b,c` (repeatable).
     #[arg(long = "axis", value_name = "KEY=RANGE")]
     pub axis: Vec<String>,
+    /// Refine an axis around the peaks of outputs:
+    /// `--refine KEY=COL[,COL…]:TOLERANCE[:ROUNDS]`, e.g.
+    /// `--refine train.speed_kmh=impact_factor_vertical:0.25`.
+    #[arg(long = "refine", value_name = "KEY=COLS:TOL")]
+    pub refine: Vec<String>,
     /// Accept a plan over the job limit.
     #[arg(long)]
     pub force: bool,
@@ -107,7 +112,8 @@ pub struct SweepArgs {
 impl SweepArgs {
     fn plan(&self) -> Result<Plan> {
         let doc = self.scenario.load()?;
-        let spec = SweepSpec::from_doc(&doc, &self.axis)?;
+        let mut spec = SweepSpec::from_doc(&doc, &self.axis)?;
+        spec.apply_cli_refine(&self.refine)?;
         Plan::build(spec, self.force)
     }
 }
@@ -1002,6 +1008,17 @@ fn cmd_plan(sa: &SweepArgs, samples: usize) -> Result<i32> {
             axis.keys.join(" + "),
             axis.len()
         );
+        if let Some(r) = &axis.refine {
+            outln!(
+                "    refined around the peaks of {} to {} (value to {} %), in at most {} \
+                 round(s) adding at most {} jobs",
+                r.on.join(", "),
+                r.tolerance,
+                100.0 * r.value_tolerance,
+                r.max_rounds,
+                r.most_added_jobs(n, axis.len())
+            );
+        }
     }
     if let Some(e) = plan.time_estimate(samples) {
         outln!(

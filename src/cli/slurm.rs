@@ -201,6 +201,9 @@ pub fn write_scripts(
     for a in &args.axis {
         extra.push_str(&format!(" --axis {}", quote(a)));
     }
+    for r in &args.refine {
+        extra.push_str(&format!(" --refine {}", quote(r)));
+    }
     if args.force {
         extra.push_str(" --force");
     }
@@ -238,23 +241,51 @@ pub fn write_scripts(
         q_out = quote(&out.display().to_string()),
         chunk = req.chunk,
     );
-    let merge_text = format!(
-        "#!/usr/bin/env bash\n{MARK}: merges the shards of {out} once every array task has\n\
-         # succeeded (submit it with --dependency=afterok:ARRAY_JOBID).\n\
-         #SBATCH --job-name=vbisweep-merge\n\
-         #SBATCH --cpus-per-task=1\n\
-         #SBATCH --mem=1G\n\
-         #SBATCH --time=01:00:00\n\
-         {partition}\
-         #SBATCH --output={log}/merge.log\n\
-         #SBATCH --open-mode=append\n\
-         set -euo pipefail\n\
-         exec {exe} merge {q_out}\n",
-        out = out.display(),
-        log = dir.display(),
-        exe = quote(&exe.display().to_string()),
-        q_out = quote(&out.display().to_string()),
-    );
+    let merge_text = if plan.spec.refined().is_some() {
+        // A refined sweep: the follow-up job merges the shards of the coarse grid and runs
+        // the refinement rounds, which compute jobs, so it gets a task's resources.
+        format!(
+            "#!/usr/bin/env bash\n{MARK}: merges the shards of the coarse grid of {out} once\n\
+             # every array task has succeeded (submit it with --dependency=afterok:ARRAY_JOBID),\n\
+             # then runs the refinement rounds around the peaks. Killed, it resumes when\n\
+             # submitted again.\n\
+             #SBATCH --job-name=vbisweep-refine\n\
+             #SBATCH --cpus-per-task={cpus}\n\
+             #SBATCH --mem={mem}\n\
+             #SBATCH --time={time}\n\
+             {partition}\
+             #SBATCH --output={log}/merge.log\n\
+             #SBATCH --open-mode=append\n\
+             set -euo pipefail\n\
+             exec {exe} run {q_sweep} --out {q_out} --threads {cpus} --chunk {chunk} --resume \
+             --quiet{extra}\n",
+            out = out.display(),
+            cpus = req.cpus,
+            log = dir.display(),
+            exe = quote(&exe.display().to_string()),
+            q_sweep = quote(&sweep.display().to_string()),
+            q_out = quote(&out.display().to_string()),
+            chunk = req.chunk,
+        )
+    } else {
+        format!(
+            "#!/usr/bin/env bash\n{MARK}: merges the shards of {out} once every array task has\n\
+             # succeeded (submit it with --dependency=afterok:ARRAY_JOBID).\n\
+             #SBATCH --job-name=vbisweep-merge\n\
+             #SBATCH --cpus-per-task=1\n\
+             #SBATCH --mem=1G\n\
+             #SBATCH --time=01:00:00\n\
+             {partition}\
+             #SBATCH --output={log}/merge.log\n\
+             #SBATCH --open-mode=append\n\
+             set -euo pipefail\n\
+             exec {exe} merge {q_out}\n",
+            out = out.display(),
+            log = dir.display(),
+            exe = quote(&exe.display().to_string()),
+            q_out = quote(&out.display().to_string()),
+        )
+    };
     let array = dir.join("array.sbatch");
     let merge = dir.join("merge.sbatch");
     for (path, text) in [(&array, &array_text), (&merge, &merge_text)] {

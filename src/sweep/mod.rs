@@ -8,6 +8,7 @@
 //! * [`folder`]: the output folder's names, ownership marks, checksums and lock.
 //! * [`resume`]: what a run finds in its folder: complete chunks, damaged parts, leftovers.
 //! * [`merge`]: shards into the tables of an unsharded run.
+//! * [`refine`]: adaptive axes: refinement rounds around the peaks of the spectra.
 
 pub mod cost;
 pub mod en_speeds;
@@ -16,6 +17,7 @@ pub mod folder;
 pub mod merge;
 pub mod peaks;
 pub mod plan;
+pub mod refine;
 mod resume;
 pub mod runner;
 pub mod spec;

@@ -265,7 +265,7 @@ fn flag_error(flag: &str, value: &str, expected: &str) -> Error {
 }
 
 /// A numeric column as floats (integers converted), or `None` when absent or not numeric.
-fn floats(t: &Table, name: &str) -> Option<Vec<f64>> {
+pub(crate) fn floats(t: &Table, name: &str) -> Option<Vec<f64>> {
     let valid = t.column_valid(name);
     let ok = |i: usize| valid.as_ref().is_none_or(|v| v[i]);
     let v: Vec<f64> = match t.column(name)? {

@@ -47,6 +47,38 @@ pub struct Plan {
     pub jobs: Vec<Job>,
     /// Distinct bridges.
     pub groups: Vec<BridgeGroup>,
+    /// The column type of each key's values in the tables (see [`ValueKind`]).
+    pub kinds: Vec<ValueKind>,
+    /// The refinement round of the jobs, in a refined sweep (a `refinement_round` column).
+    pub refinement_round: Option<u32>,
+}
+
+/// The column type of an axis key's values: integers, numbers, booleans or text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueKind {
+    /// All integers.
+    Integer,
+    /// Numbers, at least one of them a float.
+    Float,
+    /// All booleans.
+    Bool,
+    /// Anything else, written as text.
+    Text,
+}
+
+impl ValueKind {
+    /// The kind of a list of values.
+    pub fn of(values: &[toml::Value]) -> Self {
+        if values.iter().all(|v| v.is_integer()) {
+            ValueKind::Integer
+        } else if values.iter().all(|v| v.is_integer() || v.is_float()) {
+            ValueKind::Float
+        } else if values.iter().all(|v| v.is_bool()) {
+            ValueKind::Bool
+        } else {
+            ValueKind::Text
+        }
+    }
 }
 
 use crate::math::hash::fnv1a64;
@@ -56,6 +88,12 @@ impl Plan {
     /// file) or the plan exceeds the limit without `force`; invalid combinations of valid
     /// values become jobs that fail with a message.
     pub fn build(spec: SweepSpec, force: bool) -> Result<Self> {
+        Self::build_reusing(spec, force, &[])
+    }
+
+    /// [`Plan::build`], taking the prepared bridges of `earlier` plans where they are the
+    /// same (the rounds of a refined sweep prepare each bridge once).
+    pub fn build_reusing(spec: SweepSpec, force: bool, earlier: &[&Plan]) -> Result<Self> {
         let n = spec.job_count();
         if n > limits::MAX_PLAN_JOBS {
             return Err(Error::input(
@@ -69,11 +107,32 @@ impl Plan {
                 ),
             ));
         }
-        if n > spec.max_jobs && !force {
+        let most = n.saturating_add(
+            spec.refined()
+                .map_or(0, |(i, r)| r.most_added_jobs(n, spec.axes[i].len())),
+        );
+        if most > limits::MAX_PLAN_JOBS {
+            return Err(Error::input(
+                spec.base.file(),
+                "sweep.axis.refine",
+                format!("{n} jobs and up to {} refined ones", most - n),
+                format!(
+                    "at most {} jobs in one plan, even with --force: fewer refined outputs or \
+                     rounds, or split the sweep",
+                    limits::MAX_PLAN_JOBS
+                ),
+            ));
+        }
+        if most > spec.max_jobs && !force {
+            let refined = if most > n {
+                format!(" and up to {} refined ones", most - n)
+            } else {
+                String::new()
+            };
             return Err(Error::input(
                 spec.base.file(),
                 "sweep",
-                format!("{n} jobs"),
+                format!("{n} jobs{refined}"),
                 format!(
                     "at most {} jobs (sweep.max_jobs); pass --force to run it anyway",
                     spec.max_jobs
@@ -126,13 +185,25 @@ impl Plan {
             offset += a.keys.len();
         }
 
+        let kinds = spec
+            .axes
+            .iter()
+            .flat_map(|a| a.values.iter().map(|v| ValueKind::of(v)))
+            .collect();
+        let refinement_round = spec.refined().map(|_| 0);
         let mut plan = Plan {
             spec,
             keys,
             jobs: Vec::with_capacity(n),
             groups: Vec::new(),
+            kinds,
+            refinement_round,
         };
         let mut group_of: HashMap<String, usize> = HashMap::new();
+        let known: HashMap<&str, &std::result::Result<Arc<PreparedBridge>, String>> = earlier
+            .iter()
+            .flat_map(|p| p.groups.iter().map(|g| (g.key.as_str(), &g.prepared)))
+            .collect();
         let lens: Vec<usize> = plan.spec.axes.iter().map(|a| a.len()).collect();
         for index in 0..n {
             // Mixed radix, first axis most significant.
@@ -157,7 +228,7 @@ impl Plan {
                 error: None,
                 cost: super::cost::JOB_OVERHEAD,
             };
-            match plan.resolve_with_groups(&job, &mut group_of) {
+            match plan.resolve_with_groups(&job, &mut group_of, &known) {
                 Ok((sc, g)) => {
                     job.group = Some(g);
                     job.id = scenario_id(&sc);
@@ -195,6 +266,7 @@ impl Plan {
         &mut self,
         job: &Job,
         group_of: &mut HashMap<String, usize>,
+        known: &HashMap<&str, &std::result::Result<Arc<PreparedBridge>, String>>,
     ) -> Result<(Scenario, usize)> {
         let (doc, s_b) = self.doc_for(job)?;
         let mut sc = scenario::resolve(&doc)?;
@@ -202,9 +274,12 @@ impl Plan {
         let g = match group_of.get(&key) {
             Some(&g) => g,
             None => {
-                let prepared = simulation::prepare(&sc)
-                    .map(Arc::new)
-                    .map_err(|e| e.to_string());
+                let prepared = match known.get(key.as_str()) {
+                    Some(&p) => p.clone(),
+                    None => simulation::prepare(&sc)
+                        .map(Arc::new)
+                        .map_err(|e| e.to_string()),
+                };
                 self.groups.push(BridgeGroup {
                     key: key.clone(),
                     prepared,
@@ -247,10 +322,14 @@ impl Plan {
             .axes
             .iter()
             .map(|a| {
-                serde_json::json!({
+                let mut axis = serde_json::json!({
                     "keys": a.keys,
                     "values": a.values.iter().map(|v| v.iter().map(toml_to_json).collect::<Vec<_>>()).collect::<Vec<_>>(),
-                })
+                });
+                if let Some(r) = &a.refine {
+                    axis["refine"] = r.to_json();
+                }
+                axis
             })
             .collect();
         serde_json::json!({

@@ -318,8 +318,21 @@ fn write_finals(
         .collect())
 }
 
-/// Run (part of) a plan into `opts.out`.
+/// Run (part of) a plan into `opts.out`; a sweep with a refined axis runs its refinement
+/// rounds ([`super::refine`]).
 pub fn run(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> Result<RunSummary> {
+    if plan.spec.refined().is_some() {
+        return super::refine::run_refined(plan, opts, progress);
+    }
+    run_plain(plan, opts, progress)
+}
+
+/// Run (part of) a plan's jobs, as they are, into `opts.out`.
+pub(super) fn run_plain(
+    plan: &Plan,
+    opts: &RunOptions,
+    progress: &dyn Progress,
+) -> Result<RunSummary> {
     let t0 = Instant::now();
     check_options(opts)?;
     let chunk = opts.chunk;

@@ -24,6 +24,7 @@
 //! axis outermost. `--axis key=from:to:step` and `--axis key=a,b,c` add axes on the command line.
 
 use super::en_speeds::{critical_speeds, EnSpeeds};
+use super::refine::settings::{self as refine_settings, Refinement};
 use crate::error::{Error, Result};
 use crate::scenario::ranges::short;
 use crate::scenario::reader::parse_value;
@@ -41,6 +42,8 @@ pub struct Axis {
     pub values: Vec<Vec<toml::Value>>,
     /// Where the axis was declared (for messages), e.g. `sweep.axis[2]` or `--axis`.
     pub origin: String,
+    /// How its spectra's peaks are refined (a numeric range axis only; see [`super::refine`]).
+    pub refine: Option<Refinement>,
 }
 
 impl Axis {
@@ -130,6 +133,7 @@ impl SweepSpec {
                                         keys: vec!["train.speed_kmh".to_string()],
                                         values: vec![Vec::new()],
                                         origin,
+                                        refine: None,
                                     });
                                 }
                                 None => axes.push(parse_axis(&file, &origin, a)?),
@@ -156,6 +160,7 @@ impl SweepSpec {
             max_jobs,
         };
         spec.check_keys()?;
+        spec.check_refined()?;
         if let Some((k, en)) = en {
             spec.expand_en_speeds(k, &en)?;
         }
@@ -249,6 +254,80 @@ impl SweepSpec {
         Ok(())
     }
 
+    /// The refined axis (its position) and its refinement, if the sweep has one.
+    pub fn refined(&self) -> Option<(usize, &Refinement)> {
+        self.axes
+            .iter()
+            .enumerate()
+            .find_map(|(i, a)| a.refine.as_ref().map(|r| (i, r)))
+    }
+
+    /// Apply `--refine KEY=COL[,COL…]:TOLERANCE[:ROUNDS]` options: each refines the range
+    /// axis on KEY.
+    pub fn apply_cli_refine(&mut self, options: &[String]) -> Result<()> {
+        for text in options {
+            let (key, r) = refine_settings::parse_cli(text)?;
+            let Some(axis) = self.axes.iter_mut().find(|a| a.keys == [key.clone()]) else {
+                return Err(Error::input(
+                    "--refine",
+                    text,
+                    key,
+                    "the key of one of the sweep's axes (its own axis, not a zipped key)",
+                ));
+            };
+            axis.values = axis
+                .values
+                .iter()
+                .map(|v| v.iter().map(as_float).collect())
+                .collect();
+            axis.refine = Some(r);
+        }
+        self.check_refined()
+    }
+
+    /// At most one refined axis, numeric, and no time histories with it (their files would
+    /// be scattered over the refinement rounds).
+    fn check_refined(&self) -> Result<()> {
+        let refined: Vec<&Axis> = self.axes.iter().filter(|a| a.refine.is_some()).collect();
+        let Some(first) = refined.first() else {
+            return Ok(());
+        };
+        let file = self.base.file().to_string();
+        if refined.len() > 1 {
+            return Err(Error::input(
+                file,
+                format!("{}.refine", refined[1].origin),
+                &refined[1].keys[0],
+                format!(
+                    "one refined axis per sweep ({} is refined already)",
+                    first.keys[0]
+                ),
+            ));
+        }
+        if let Some(v) = first.values[0].iter().find(|v| num(v).is_none()) {
+            return Err(Error::input(
+                file,
+                format!("{}.refine", first.origin),
+                v,
+                "a numeric axis to refine",
+            ));
+        }
+        let history = self.base.get("output.history").and_then(|v| v.as_bool()) == Some(true)
+            || self
+                .axes
+                .iter()
+                .any(|a| a.keys.iter().any(|k| k == "output.history"));
+        if history {
+            return Err(Error::input(
+                file,
+                "output.history",
+                true,
+                "no time histories in a refined sweep: run it, then `vbisweep simulate                  --history` the jobs of its peaks",
+            ));
+        }
+        Ok(())
+    }
+
     /// Total number of jobs (product of the axis lengths; 1 without axes).
     pub fn job_count(&self) -> usize {
         self.axes
@@ -273,15 +352,40 @@ fn parse_axis(file: &str, origin: &str, v: &toml::Value) -> Result<Axis> {
     }
     let key = axis_key(file, origin, t)?;
     check_axis_keys(file, origin, t)?;
-    let values = match t.get("values") {
+    let refine = match t.get("refine") {
+        Some(r) if t.contains_key("values") => {
+            return Err(Error::input(
+                file,
+                format!("{origin}.refine"),
+                r,
+                "a refined axis given as a range (from, to, step or count), not as values",
+            ))
+        }
+        Some(r) => Some(refine_settings::parse(file, origin, r)?),
+        None => None,
+    };
+    let mut values = match t.get("values") {
         Some(vals) => list_values(file, origin, t, vals)?,
         None => range_of(file, origin, t)?,
     };
+    if refine.is_some() {
+        // Refined values lie between the grid's: the column is a float column in every round.
+        values = values.iter().map(as_float).collect();
+    }
     Ok(Axis {
         keys: vec![key],
         values: vec![values],
         origin: origin.to_string(),
+        refine,
     })
+}
+
+/// A numeric value as a float (others unchanged).
+fn as_float(v: &toml::Value) -> toml::Value {
+    match v {
+        toml::Value::Integer(i) => toml::Value::Float(*i as f64),
+        other => other.clone(),
+    }
 }
 
 /// `zip = [{key, values}, …]`: keys that move together, with equal numbers of values.
@@ -320,6 +424,14 @@ fn parse_zip(
     let mut values = Vec::new();
     for (j, it) in items.iter().enumerate() {
         let sub = parse_axis(file, &format!("{origin}.zip[{j}]"), it)?;
+        if let Some(r) = it.get("refine") {
+            return Err(Error::input(
+                file,
+                format!("{origin}.zip[{j}].refine"),
+                r,
+                "refinement on an axis of its own, not on a zipped key",
+            ));
+        }
         keys.extend(sub.keys);
         values.extend(sub.values);
     }
@@ -338,6 +450,7 @@ fn parse_zip(
         keys,
         values,
         origin: origin.to_string(),
+        refine: None,
     })
 }
 
@@ -363,12 +476,12 @@ fn axis_key(file: &str, origin: &str, t: &toml::Table) -> Result<String> {
 /// Only the keys an axis table may hold.
 fn check_axis_keys(file: &str, origin: &str, t: &toml::Table) -> Result<()> {
     for k in t.keys() {
-        if !["key", "values", "from", "to", "step", "count"].contains(&k.as_str()) {
+        if !["key", "values", "from", "to", "step", "count", "refine"].contains(&k.as_str()) {
             return Err(Error::input(
                 file,
                 format!("{origin}.{k}"),
                 &t[k],
-                "one of key, values, from, to, step, count (unknown key)",
+                "one of key, values, from, to, step, count, refine (unknown key)",
             ));
         }
     }
@@ -609,5 +722,6 @@ pub fn parse_cli_axis(text: &str) -> Result<Axis> {
         keys: vec![key],
         values: vec![values],
         origin: "--axis".to_string(),
+        refine: None,
     })
 }

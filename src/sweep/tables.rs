@@ -1,7 +1,7 @@
 //! The tables of a run: one row per job (jobs, timings), per job and observation point
 //! (bridge), per job and car (vehicles), and the time histories of a job.
 
-use super::plan::{Job, Plan};
+use super::plan::{Job, Plan, ValueKind};
 use super::runner::JobResult;
 use crate::design::JobChecks;
 use crate::error::Result;
@@ -123,31 +123,20 @@ pub(super) fn empty_table(plan: &Plan, name: &str) -> Table {
     }
 }
 
-/// Column type of an axis key from its values.
+/// Column of axis key `k`, of the type of its values.
 pub(super) fn axis_column(plan: &Plan, k: usize, jobs: &[Job]) -> ColumnData {
-    let all = plan.spec.axes.iter().flat_map(|a| a.values.iter()).nth(k);
-    let kind = all.map_or(0, |vals| {
-        if vals.iter().all(|v| v.is_integer()) {
-            0
-        } else if vals.iter().all(|v| v.is_integer() || v.is_float()) {
-            1
-        } else if vals.iter().all(|v| v.is_bool()) {
-            2
-        } else {
-            3
-        }
-    });
+    let kind = plan.kinds.get(k).copied().unwrap_or(ValueKind::Text);
     fn val(j: &Job, k: usize) -> &toml::Value {
         &j.values[k]
     }
     let get = |j| val(j, k);
     match kind {
-        0 => ColumnData::I64(
+        ValueKind::Integer => ColumnData::I64(
             jobs.iter()
                 .map(|j| get(j).as_integer().unwrap_or(0))
                 .collect(),
         ),
-        1 => ColumnData::F64(
+        ValueKind::Float => ColumnData::F64(
             jobs.iter()
                 .map(|j| {
                     let v = get(j);
@@ -157,12 +146,12 @@ pub(super) fn axis_column(plan: &Plan, k: usize, jobs: &[Job]) -> ColumnData {
                 })
                 .collect(),
         ),
-        2 => ColumnData::Bool(
+        ValueKind::Bool => ColumnData::Bool(
             jobs.iter()
                 .map(|j| get(j).as_bool().unwrap_or(false))
                 .collect(),
         ),
-        _ => ColumnData::Str(
+        ValueKind::Text => ColumnData::Str(
             jobs.iter()
                 .map(|j| match get(j) {
                     toml::Value::String(s) => s.clone(),
@@ -218,6 +207,12 @@ fn jobs_table(plan: &Plan, jobs: &[Job], results: &[JobResult]) -> Table {
     );
     for (k, key) in plan.keys.iter().enumerate() {
         jt.push(key.clone(), axis_column(plan, k, jobs));
+    }
+    if let Some(round) = plan.refinement_round {
+        jt.push(
+            "refinement_round",
+            ColumnData::I64(vec![i64::from(round); jobs.len()]),
+        );
     }
     let outcomes: Vec<Option<&JobOutcome>> =
         results.iter().map(|r| r.outcome.as_ref().ok()).collect();
