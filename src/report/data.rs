@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::output::Table;
 use crate::plot::data::numeric;
 use crate::plot::{load_rows, Filter, TableKind};
+use crate::sweep::peaks::spectrum_peaks;
 use std::path::Path;
 
 /// A numeric column of a joined table.
@@ -107,30 +108,18 @@ pub fn peak_near(sp: &[(f64, f64)], x0: f64) -> Option<(f64, f64)> {
 /// tenth of the maximum, the resonances, of the first and of the second order, by more.
 pub const PEAK_PROMINENCE_SHARE: f64 = 0.1;
 
-/// Topographic prominence of the sample at `i`: its height above the higher of the two lowest
-/// values between it and the nearest strictly higher sample on each side (or the end of the
-/// spectrum on a side with none), as `scipy.signal.peak_prominences` defines it.
-pub fn prominence(sp: &[(f64, f64)], i: usize) -> f64 {
-    let y = sp[i].1;
-    let base = |side: &mut dyn Iterator<Item = &(f64, f64)>| {
-        side.take_while(|p| p.1 <= y).fold(y, |m, p| m.min(p.1))
-    };
-    let left = base(&mut sp[..i].iter().rev());
-    let right = base(&mut sp[i + 1..].iter());
-    y - left.max(right)
-}
-
 /// The resonance peaks of a spectrum: strict local maxima (not at its ends) whose
-/// [`prominence`] is at least [`PEAK_PROMINENCE_SHARE`] of the spectrum's largest value.
+/// topographic prominence is at least [`PEAK_PROMINENCE_SHARE`] of the spectrum's largest
+/// value, as `vbisweep peaks` finds them ([`crate::sweep::peaks::spectrum_peaks`]).
 pub fn prominent_peaks(sp: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let Some(top) = argmax(sp, f64::NEG_INFINITY, f64::INFINITY) else {
         return Vec::new();
     };
-    let min_prominence = PEAK_PROMINENCE_SHARE * top.1;
-    (1..sp.len().saturating_sub(1))
-        .filter(|&i| sp[i - 1].1 < sp[i].1 && sp[i + 1].1 < sp[i].1)
-        .filter(|&i| prominence(sp, i) >= min_prominence)
-        .map(|i| sp[i])
+    let samples: Vec<(f64, f64, usize)> =
+        sp.iter().enumerate().map(|(i, p)| (p.0, p.1, i)).collect();
+    spectrum_peaks(&samples, Some(PEAK_PROMINENCE_SHARE * top.1))
+        .into_iter()
+        .map(|(i, _)| sp[i])
         .collect()
 }
 
@@ -152,6 +141,7 @@ pub fn peak_abs_in(h: &[(f64, f64)], t0: f64, t1: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::peaks::prominence;
 
     #[test]
     fn prominence_is_measured_to_the_higher_of_the_two_bases() {

@@ -13,7 +13,6 @@
 
 use crate::error::{Error, Result};
 use crate::output::{read_table, write_table, ColumnData, Table};
-use crate::report::data::prominence;
 use crate::sweep::folder::{refuse_unless_ours, FolderLock, Layout};
 use crate::sweep::stats::{finished_jobs, show};
 use std::collections::BTreeMap;
@@ -255,6 +254,19 @@ pub fn spectrum_peaks(samples: &[Sample], min_prominence: Option<f64>) -> Vec<(u
         .map(|i| (i, prominence(&sp, i)))
         .filter(|&(_, p)| p >= floor)
         .collect()
+}
+
+/// Topographic prominence of the sample at `i`: its height above the higher of the two lowest
+/// values between it and the nearest strictly higher sample on each side (or the end of the
+/// spectrum on a side with none), as `scipy.signal.peak_prominences` defines it.
+pub fn prominence(sp: &[(f64, f64)], i: usize) -> f64 {
+    let y = sp[i].1;
+    let base = |side: &mut dyn Iterator<Item = &(f64, f64)>| {
+        side.take_while(|p| p.1 <= y).fold(y, |m, p| m.min(p.1))
+    };
+    let left = base(&mut sp[..i].iter().rev());
+    let right = base(&mut sp[i + 1..].iter());
+    y - left.max(right)
 }
 
 /// An error naming a command-line flag, its value and what was expected.
