@@ -403,10 +403,64 @@ fn shards_compute_the_grid_and_the_follow_up_run_refines() {
         assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     }
     assert!(!sharded.join("jobs.parquet").exists());
+    // A shard run again finds its grid done; then a merge killed before its manifest.
+    let o = run_bin(&[
+        &"run", &sweep, &"--out", &sharded, &"--quiet", &"--shard", &"2/3",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).contains("0 computed"),
+        "{}",
+        text(&o.stdout)
+    );
+    let grid = sharded.join("refinement/round-0");
+    let o = run_bin(&[&"merge", &grid]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    fs::remove_file(grid.join("manifest.json")).unwrap();
+    // A user's file in a round's folder stays, and so does its folder.
+    fs::write(grid.join("notes.txt"), "mine").unwrap();
     let o = run_bin(&[&"run", &sweep, &"--out", &sharded, &"--quiet", &"--resume"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     same_tables(&whole, &sharded);
-    assert!(!sharded.join("refinement").exists());
+    assert!(
+        text(&o.stderr).contains("left in place"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert_eq!(fs::read_to_string(grid.join("notes.txt")).unwrap(), "mine");
+    let left: Vec<String> = fs::read_dir(&grid)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(left, ["notes.txt"], "the grid's own files are removed");
+    assert!(!sharded.join("refinement/round-1").exists());
+    // Anything but rounds under refinement/ is refused, before any job runs.
+    let other = tmp.path().join("other");
+    fs::create_dir_all(other.join("refinement/mine")).unwrap();
+    let o = run_bin(&[&"run", &sweep, &"--out", &other, &"--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("refinement/mine"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!other.join("jobs.parquet").exists());
+}
+
+/// A refinement cut short by max_rounds says so, in the summary and the manifest.
+#[test]
+fn a_refinement_stopped_by_max_rounds_warns() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = small_refined(1).replace("tolerance = 0.25 }", "tolerance = 0.25, max_rounds = 1 }");
+    let plan = plan_of(&text);
+    let s = run_into(&plan, &tmp.path().join("short"), 0);
+    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    assert!(s.warnings[0].contains("max_rounds = 1"), "{:?}", s.warnings);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(tmp.path().join("short/manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(manifest["warnings"].as_array().unwrap().len(), 1);
+    assert_eq!(manifest["jobs_per_round"].as_array().unwrap().len(), 2);
 }
 
 fn sweep_error(text: &str) -> String {
@@ -428,15 +482,29 @@ fn bad_refinements_are_refused_before_any_job_runs() {
     );
     let e = sweep_error(&axis("refine = { on = [\"train.cars\"], tolerance = 0.5 }"));
     assert!(e.contains("refine.on") && e.contains("train.cars"), "{e}");
-    let listed = format!(
-        "{SEC41_BASE}\n[[sweep.axis]]\nkey = \"train.speed_kmh\"\nvalues = [200.0, 300.0]\n\
-         refine = {{ {on}, tolerance = 0.5 }}\n"
-    );
-    let e = sweep_error(&listed);
+    // A list of numbers is a grid like a range; a list of names is not.
+    let listed = |values: &str| {
+        format!(
+            "{SEC41_BASE}\n[[sweep.axis]]\nkey = \"vehicle.model\"\nvalues = [{values}]\n\
+             refine = {{ {on}, tolerance = 0.5 }}\n"
+        )
+    };
+    let e = sweep_error(&listed("\"moving-force\", \"sprung-mass\""));
     assert!(
-        e.contains("sweep.axis[0].refine") && e.contains("range"),
+        e.contains("sweep.axis[0].refine") && e.contains("numeric axis"),
         "{e}"
     );
+    let doc = Doc::parse(
+        "refined.toml",
+        &format!(
+            "{SEC41_BASE}\n[[sweep.axis]]\nkey = \"train.speed_kmh\"\nvalues = [200, 250, 300]\n\
+             refine = {{ {on}, tolerance = 0.5 }}\n"
+        ),
+    )
+    .unwrap();
+    let spec = SweepSpec::from_doc(&doc, &[]).unwrap();
+    assert!(spec.refined().is_some());
+    assert!(spec.axes[0].values[0].iter().all(|v| v.is_float()));
     let two = format!(
         "{}\n[[sweep.axis]]\nkey = \"bridge.radius_m\"\nfrom = 1000.0\nto = 2000.0\nstep = 500.0\n\
          refine = {{ {on}, tolerance = 1.0 }}\n",

@@ -177,13 +177,24 @@ pub fn write_scripts(
         .collect();
     // The longest task, with the sampled speed on this machine, times 2 for a slower or busier
     // node, plus 10 minutes.
+    // Sampled once, and only when no time is given.
+    let per_unit = match req.time {
+        None => seconds_per_unit(plan, 3).unwrap_or(1e-6),
+        Some(_) => 1e-6,
+    };
     let time = match &req.time {
         Some(t) => t.clone(),
         None => {
             let longest = work.iter().cloned().fold(0.0, f64::max);
-            let per_unit = seconds_per_unit(plan, 3).unwrap_or(1e-6);
             slurm_time(2.0 * longest * per_unit / req.cpus as f64 + 600.0)
         }
+    };
+    // The refinement rounds of a refined sweep run one after another in the follow-up job:
+    // as much time as the whole grid on its CPUs (refinement adds a fraction of the grid's
+    // jobs to each spectrum), twice over, plus 10 minutes.
+    let follow_up_time = match &req.time {
+        Some(t) => t.clone(),
+        None => slurm_time(2.0 * total * per_unit / req.cpus as f64 + 600.0),
     };
     let mem = req
         .mem
@@ -252,7 +263,7 @@ pub fn write_scripts(
              #SBATCH --job-name=vbisweep-refine\n\
              #SBATCH --cpus-per-task={cpus}\n\
              #SBATCH --mem={mem}\n\
-             #SBATCH --time={time}\n\
+             #SBATCH --time={follow_up_time}\n\
              {partition}\
              #SBATCH --output={log}/merge.log\n\
              #SBATCH --open-mode=append\n\

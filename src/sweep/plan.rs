@@ -111,10 +111,13 @@ impl Plan {
             spec.refined()
                 .map_or(0, |(i, r)| r.most_added_jobs(n, spec.axes[i].len())),
         );
+        let refine_key = spec.refined().map_or(String::new(), |(i, _)| {
+            format!("{}.refine", spec.axes[i].origin)
+        });
         if most > limits::MAX_PLAN_JOBS {
             return Err(Error::input(
                 spec.base.file(),
-                "sweep.axis.refine",
+                refine_key,
                 format!("{n} jobs and up to {} refined ones", most - n),
                 format!(
                     "at most {} jobs in one plan, even with --force: fewer refined outputs or \

@@ -160,7 +160,7 @@ impl SweepSpec {
             max_jobs,
         };
         spec.check_keys()?;
-        spec.check_refined()?;
+        spec.check_refined(&file)?;
         if let Some((k, en)) = en {
             spec.expand_en_speeds(k, &en)?;
         }
@@ -282,17 +282,21 @@ impl SweepSpec {
                 .collect();
             axis.refine = Some(r);
         }
-        self.check_refined()
+        if options.is_empty() {
+            return Ok(());
+        }
+        self.check_refined("--refine")
     }
 
     /// At most one refined axis, numeric, and no time histories with it (their files would
     /// be scattered over the refinement rounds).
-    fn check_refined(&self) -> Result<()> {
+    /// `source` names where the refinement was asked for (the file or `--refine`).
+    fn check_refined(&self, source: &str) -> Result<()> {
         let refined: Vec<&Axis> = self.axes.iter().filter(|a| a.refine.is_some()).collect();
         let Some(first) = refined.first() else {
             return Ok(());
         };
-        let file = self.base.file().to_string();
+        let file = source.to_string();
         if refined.len() > 1 {
             return Err(Error::input(
                 file,
@@ -322,7 +326,8 @@ impl SweepSpec {
                 file,
                 "output.history",
                 true,
-                "no time histories in a refined sweep: run it, then `vbisweep simulate                  --history` the jobs of its peaks",
+                "no time histories in a refined sweep: run it, then `vbisweep simulate \
+                 --history` the jobs of its peaks",
             ));
         }
         Ok(())
@@ -353,14 +358,6 @@ fn parse_axis(file: &str, origin: &str, v: &toml::Value) -> Result<Axis> {
     let key = axis_key(file, origin, t)?;
     check_axis_keys(file, origin, t)?;
     let refine = match t.get("refine") {
-        Some(r) if t.contains_key("values") => {
-            return Err(Error::input(
-                file,
-                format!("{origin}.refine"),
-                r,
-                "a refined axis given as a range (from, to, step or count), not as values",
-            ))
-        }
         Some(r) => Some(refine_settings::parse(file, origin, r)?),
         None => None,
     };

@@ -11,7 +11,8 @@ use super::rounds::{next_jobs, round_plan};
 use crate::error::{Error, Result};
 use crate::output::{write_json_atomic, TableReader, TableWriter};
 use crate::sweep::folder::{
-    claim_folder, first_mismatch, owner, refuse_unless_ours, FolderLock, Layout, Owner, TABLES,
+    claim_folder, first_mismatch, is_temp_of, owner, refuse_unless_ours, spec_hash, FolderLock,
+    Layout, Owner, TABLES,
 };
 use crate::sweep::runner::{failures, table_entries, RunOptions, RunSummary};
 use crate::sweep::{Plan, Progress};
@@ -38,17 +39,26 @@ pub fn run_refined(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> R
         out: round_dir(&opts.out, r),
         ..opts.clone()
     };
-    if opts.shard.is_some() {
-        return crate::sweep::runner::run_plain(plan, &round_opts(0), progress);
-    }
     let spec = plan.spec_json();
     let layout = Layout::new(&opts.out, None);
+    check_rounds_folder(&opts.out, &spec)?;
+    if opts.shard.is_some() {
+        // A shard of the grid; nothing to do once the whole sweep is finished.
+        if let Some(jobs) = finished(&layout.dir, &spec)? {
+            return Ok(summary(jobs, 0, jobs, true, &layout, t0));
+        }
+        record_rounds(&opts.out, &spec, std::slice::from_ref(&spec))?;
+        return crate::sweep::runner::run_plain(plan, &round_opts(0), progress);
+    }
     std::fs::create_dir_all(&layout.dir).map_err(|e| Error::io(&layout.dir, e))?;
     let _lock = FolderLock::acquire(&layout)?;
     claim_folder(&layout, &spec, Some(0), false)?;
     if let Some(jobs) = finished(&layout.dir, &spec)? {
-        remove_rounds(&opts.out);
-        return Ok(summary(jobs, 0, jobs, true, &layout, t0));
+        let warnings = remove_rounds(&opts.out, &spec);
+        warnings.iter().for_each(|w| progress.warn(w));
+        let mut s = summary(jobs, 0, jobs, true, &layout, t0);
+        s.warnings = warnings;
+        return Ok(s);
     }
     let rounds_dir = opts.out.join(ROUNDS_DIR);
     if rounds_dir.exists() && !opts.resume {
@@ -60,23 +70,26 @@ pub fn run_refined(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> R
     // The key index of the refined axis among the flattened keys.
     let k: usize = plan.spec.axes[..axis].iter().map(|a| a.keys.len()).sum();
     let mut rounds: Vec<Plan> = Vec::new();
+    let mut specs: Vec<String> = Vec::new();
     let (mut computed, mut resumed) = (0, 0);
+    let mut converged = false;
     for r in 0..=refinement.max_rounds {
         let refined = if r == 0 {
-            merge_coarse_shards(&round_dir(&opts.out, 0))?;
+            merge_coarse_shards(&round_dir(&opts.out, 0), &spec)?;
             None
         } else {
-            let all: Vec<&Plan> = std::iter::once(plan).chain(&rounds).collect();
-            let dirs: Vec<PathBuf> = (0..r).map(|i| round_dir(&opts.out, i)).collect();
-            let dir_refs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
-            let values = next_jobs(&all, &dir_refs, k, refinement)?;
+            let values = next_round(plan, &rounds, &opts.out, k, refinement)?;
             if values.is_empty() {
+                converged = true;
                 break;
             }
+            let all: Vec<&Plan> = std::iter::once(plan).chain(&rounds).collect();
             let first = all.iter().map(|p| p.jobs.len()).sum();
             Some(round_plan(plan, &all, &values, r as u32, first)?)
         };
         let this = refined.as_ref().unwrap_or(plan);
+        specs.push(this.spec_json());
+        record_rounds(&opts.out, &spec, &specs)?;
         match finished(&round_dir(&opts.out, r), &this.spec_json())? {
             Some(n) => resumed += n,
             None => {
@@ -87,6 +100,18 @@ pub fn run_refined(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> R
         }
         rounds.extend(refined);
     }
+    let mut warnings = Vec::new();
+    if !converged {
+        let asked = next_round(plan, &rounds, &opts.out, k, refinement)?.len();
+        if asked > 0 {
+            warnings.push(format!(
+                "the refinement stopped after max_rounds = {} rounds with {asked} more jobs \
+                 asked for: some peaks are located or valued less well than the tolerances; \
+                 raise max_rounds or the tolerances",
+                refinement.max_rounds
+            ));
+        }
+    }
     let dirs: Vec<PathBuf> = (0..=rounds.len())
         .map(|r| round_dir(&opts.out, r))
         .collect();
@@ -96,9 +121,80 @@ pub fn run_refined(plan: &Plan, opts: &RunOptions, progress: &dyn Progress) -> R
         .chain(&rounds)
         .map(|p| p.jobs.len())
         .collect();
-    write_manifest(&layout, &spec, plan, &per_round, computed, resumed, t0)?;
-    remove_rounds(&opts.out);
-    Ok(summary(total, computed, resumed, false, &layout, t0))
+    let counts = Counts {
+        per_round: &per_round,
+        computed,
+        resumed,
+    };
+    write_manifest(&layout, &spec, plan, &counts, &warnings, t0)?;
+    warnings.extend(remove_rounds(&opts.out, &spec));
+    warnings.iter().for_each(|w| progress.warn(w));
+    let mut s = summary(total, computed, resumed, false, &layout, t0);
+    s.warnings = warnings;
+    Ok(s)
+}
+
+/// The value lists of the jobs the round after `rounds` asks for.
+fn next_round(
+    plan: &Plan,
+    rounds: &[Plan],
+    out: &Path,
+    k: usize,
+    refinement: &super::Refinement,
+) -> Result<Vec<Vec<toml::Value>>> {
+    let all: Vec<&Plan> = std::iter::once(plan).chain(rounds).collect();
+    let dirs: Vec<PathBuf> = (0..all.len()).map(|i| round_dir(out, i)).collect();
+    let dir_refs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
+    next_jobs(&all, &dir_refs, k, refinement)
+}
+
+/// The record of the rounds' specifications, `OUT/refinement/rounds.json`: what the clean-up
+/// may remove, round by round.
+fn rounds_record(out: &Path) -> PathBuf {
+    out.join(ROUNDS_DIR).join("rounds.json")
+}
+
+/// Write the record of the rounds `specs` of the sweep `spec`.
+fn record_rounds(out: &Path, spec: &str, specs: &[String]) -> Result<()> {
+    let dir = out.join(ROUNDS_DIR);
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let record = serde_json::json!({
+        "vbisweep_version": env!("CARGO_PKG_VERSION"),
+        "spec": serde_json::from_str::<serde_json::Value>(spec).unwrap_or_default(),
+        "rounds": specs,
+    });
+    write_json_atomic(&rounds_record(out), &record)
+}
+
+/// `OUT/refinement/` may hold only this sweep's rounds: `round-R` folders and the record.
+fn check_rounds_folder(out: &Path, spec: &str) -> Result<()> {
+    let dir = out.join(ROUNDS_DIR);
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return Ok(());
+    };
+    let record = rounds_record(out);
+    if record.exists() && owner(&record, spec) != Owner::ThisSweep {
+        return Err(Error::output(
+            &dir,
+            "holds the rounds of another sweep (its rounds.json says so); use another --out, or \
+             move the folder away",
+        ));
+    }
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let round = name
+            .strip_prefix("round-")
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+        let ours = round || name == "rounds.json" || is_temp_of(&name, "rounds.json");
+        if !ours {
+            return Err(Error::output(
+                e.path(),
+                "is not a round of a refined run, and vbisweep keeps OUT/refinement/ for \
+                 those; move it away",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The jobs of the finished, unchanged output of `spec` in `dir` (its tables match its
@@ -130,13 +226,14 @@ fn finished(dir: &Path, spec: &str) -> Result<Option<usize>> {
     ))
 }
 
-/// Merge the shards of the coarse grid, if they are all there and not merged yet.
-fn merge_coarse_shards(dir: &Path) -> Result<()> {
+/// Merge the shards of the coarse grid, if there are shards and their merge is not finished
+/// (a merge killed half-way is done again: it replaces only this sweep's files).
+fn merge_coarse_shards(dir: &Path, spec: &str) -> Result<()> {
     let has_shards = std::fs::read_dir(dir).is_ok_and(|rd| {
         rd.flatten()
             .any(|e| e.file_name().to_string_lossy().starts_with("jobs.shard-"))
     });
-    if has_shards && !Layout::new(dir, None).table("jobs").exists() {
+    if has_shards && finished(dir, spec)?.is_none() {
         crate::sweep::merge(&[dir.to_path_buf()], dir, false)?;
     }
     Ok(())
@@ -182,16 +279,27 @@ fn write_tables(
     Ok(())
 }
 
+/// The jobs of each round, and how many were computed now and found on disk.
+struct Counts<'a> {
+    per_round: &'a [usize],
+    computed: usize,
+    resumed: usize,
+}
+
 /// `OUT/manifest.json` of a refined run: as an unsharded run's, with the jobs of each round.
 fn write_manifest(
     layout: &Layout,
     spec: &str,
     plan: &Plan,
-    per_round: &[usize],
-    computed: usize,
-    resumed: usize,
+    counts: &Counts<'_>,
+    warnings: &[String],
     t0: Instant,
 ) -> Result<()> {
+    let Counts {
+        per_round,
+        computed,
+        resumed,
+    } = *counts;
     let total: usize = per_round.iter().sum();
     let (failed, listed) = failures(&layout.table("jobs"))?;
     let manifest = serde_json::json!({
@@ -207,6 +315,7 @@ fn write_manifest(
         "resumed": resumed,
         "failed": failed,
         "failures": listed,
+        "warnings": warnings,
         "wall_time_s": t0.elapsed().as_secs_f64(),
         "tables": TABLES.iter().map(|t| format!("{t}.parquet")).collect::<Vec<_>>(),
         "files": table_entries(layout)?,
@@ -215,34 +324,78 @@ fn write_manifest(
     write_json_atomic(&layout.manifest(), &manifest)
 }
 
-/// Remove the rounds' folders, now redundant, with the files vbisweep wrote there (the
-/// tables, manifests, marks and locks of each round and of the coarse grid's shards); a
-/// file it did not write keeps its folder.
-fn remove_rounds(out: &Path) {
+/// Remove the rounds' folders, now redundant: in each round recorded in `rounds.json`, the
+/// files that carry that round's specification (tables, manifests, parts, the folder's mark),
+/// each output's lock taken first, so a shard still at work there is left alone. A file
+/// vbisweep did not write keeps its folder. Returns what could not be removed.
+fn remove_rounds(out: &Path, spec: &str) -> Vec<String> {
     let top = out.join(ROUNDS_DIR);
-    let Ok(rd) = std::fs::read_dir(&top) else {
-        return;
-    };
-    for round in rd.flatten().map(|e| e.path()) {
-        let Ok(files) = std::fs::read_dir(&round) else {
-            continue;
+    let record = rounds_record(out);
+    if !top.exists() {
+        return Vec::new();
+    }
+    let specs: Vec<String> = std::fs::read_to_string(&record)
+        .ok()
+        .filter(|_| owner(&record, spec) == Owner::ThisSweep)
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["rounds"].as_array().cloned())
+        .map(|a| {
+            a.iter()
+                .filter_map(|s| s.as_str().map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut warnings = Vec::new();
+    for (r, round_spec) in specs.iter().enumerate() {
+        let dir = round_dir(out, r);
+        if dir.exists() && !remove_round(&dir, round_spec) {
+            warnings.push(format!(
+                "{} was left in place: it holds files vbisweep did not write there, or a run \
+                 at work",
+                dir.display()
+            ));
+        }
+    }
+    if warnings.is_empty() {
+        let _ = std::fs::remove_file(&record);
+        let _ = std::fs::remove_dir(&top);
+    }
+    warnings
+}
+
+/// Remove one round's outputs (unsharded and every shard of its mark's layout); whether the
+/// folder is gone.
+fn remove_round(dir: &Path, spec: &str) -> bool {
+    let mark = Layout::new(dir, None).folder_mark();
+    let mark_value = std::fs::read_to_string(&mark)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    let ours = mark_value
+        .as_ref()
+        .is_some_and(|m| m["spec_fnv1a64"].as_str() == Some(spec_hash(spec).as_str()));
+    let shards = mark_value
+        .as_ref()
+        .and_then(|m| m["shards"].as_u64())
+        .unwrap_or(0) as usize;
+    let mut layouts = vec![Layout::new(dir, None)];
+    layouts.extend((1..=shards).map(|k| Layout::new(dir, Some((k, shards)))));
+    for layout in &layouts {
+        let Ok(_lock) = FolderLock::acquire(layout) else {
+            return false;
         };
-        for f in files.flatten().map(|e| e.path()) {
-            let name = f
-                .file_name()
-                .map(|n| n.to_string_lossy().to_string())
-                .unwrap_or_default();
-            let ours = name == ".vbisweep.json"
-                || (name.starts_with(".vbisweep") && name.ends_with(".lock"))
-                || ((name.ends_with(".parquet") || name.ends_with(".json"))
-                    && owner(&f, "") != Owner::Foreign);
-            if ours {
-                let _ = std::fs::remove_file(&f);
+        for p in layout.finals() {
+            if owner(&p, spec) == Owner::ThisSweep {
+                let _ = std::fs::remove_file(&p);
             }
         }
-        let _ = std::fs::remove_dir(&round);
+        if layout.parts_mark().exists() {
+            let _ = crate::sweep::resume::remove_parts(layout);
+        }
     }
-    let _ = std::fs::remove_dir(&top);
+    if ours {
+        let _ = std::fs::remove_file(&mark);
+    }
+    std::fs::remove_dir(dir).is_ok()
 }
 
 fn summary(

@@ -1,7 +1,8 @@
 //! Adaptive axes: a numeric range axis with a `refine` table (or `--refine`) runs its grid,
 //! then adds jobs around the peaks of the named outputs' spectra — one spectrum per
 //! combination of the other axes, per output and per observation point — round by round,
-//! until each peak's location and value are known to the stated tolerances.
+//! until each peak's location and value are known to the stated tolerances or `max_rounds`
+//! is reached (the run then warns).
 //!
 //! * [`settings`]: the `refine` table and `--refine`.
 //! * [`decide`]: where one spectrum needs new jobs (bisection beside each prominent peak).

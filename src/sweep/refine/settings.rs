@@ -21,8 +21,9 @@ use crate::solver::ObsResult;
 pub struct Refinement {
     /// Outputs whose peaks are refined: numeric columns of jobs.parquet or bridge.parquet.
     pub on: Vec<String>,
-    /// A peak's location is known when its computed neighbours lie within this distance of
-    /// it, in the axis's unit.
+    /// The distance, in the axis's unit, to which a peak's location is wanted: it is known
+    /// when the parabola through its best job and the neighbours (within 4 tolerances) has
+    /// its vertex within half a tolerance of the best job.
     pub tolerance: f64,
     /// Its value is known when the parabola through it and its neighbours rises at most this
     /// fraction above it.
