@@ -447,6 +447,30 @@ fn shards_compute_the_grid_and_the_follow_up_run_refines() {
     assert!(!other.join("jobs.parquet").exists());
 }
 
+/// The clean-up leaves no trace of the rounds, a temporary file of their record included
+/// (what a kill during its write leaves).
+#[test]
+fn the_rounds_leave_no_trace() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = write_sweep(tmp.path(), &small_refined(1));
+    let out = tmp.path().join("out");
+    let o = run_bin(&[
+        &"run", &sweep, &"--out", &out, &"--quiet", &"--shard", &"1/1",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(out.join("refinement/rounds.json").exists());
+    fs::write(out.join("refinement/rounds.json.4242.0.tmp"), "half").unwrap();
+    let o = run_bin(&[&"run", &sweep, &"--out", &out, &"--quiet", &"--resume"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(!out.join("refinement").exists());
+    let names: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| !n.starts_with('.'))
+        .collect();
+    assert_eq!(names.len(), 5, "{names:?}");
+}
+
 /// A refinement cut short by max_rounds says so, in the summary and the manifest.
 #[test]
 fn a_refinement_stopped_by_max_rounds_warns() {

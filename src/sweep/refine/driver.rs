@@ -358,6 +358,12 @@ fn remove_rounds(out: &Path, spec: &str) -> Vec<String> {
     }
     if warnings.is_empty() {
         let _ = std::fs::remove_file(&record);
+        // A kill during a write of the record leaves its temporary file.
+        for e in std::fs::read_dir(&top).into_iter().flatten().flatten() {
+            if is_temp_of(&e.file_name().to_string_lossy(), "rounds.json") {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
         let _ = std::fs::remove_dir(&top);
     }
     warnings
