@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{bin, f64s, fixture, i64s, run_bin, strs, text, u64s, SEC41_BASE};
+use common::{bin, f64s, fixture, i64s, run_bin, strs, text, u64s, Quiet, SEC41_BASE};
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
@@ -15,15 +15,7 @@ use std::time::{Duration, Instant};
 use vbisweep::output::read_table;
 use vbisweep::scenario::Doc;
 use vbisweep::sweep::peaks::spectrum_peaks;
-use vbisweep::sweep::{run, Plan, Progress, RunOptions, RunSummary, SweepSpec};
-
-struct Quiet;
-
-impl Progress for Quiet {
-    fn start(&self, _total: u64, _done: u64) {}
-    fn inc(&self, _n: u64) {}
-    fn finish(&self) {}
-}
+use vbisweep::sweep::{run, Plan, RunOptions, RunSummary, SweepSpec};
 
 fn plan_of(text: &str) -> Plan {
     let doc = Doc::parse("refined.toml", text).unwrap();

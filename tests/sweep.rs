@@ -9,6 +9,7 @@ mod common;
 
 use common::{f64s, i64s, strs, u64s};
 
+use common::Quiet;
 use common::{bin, fixture, run_bin, text};
 use std::fs;
 use std::path::Path;
@@ -17,16 +18,8 @@ use std::time::{Duration, Instant};
 use vbisweep::output::{read_table, ColumnData, Table};
 use vbisweep::scenario::Doc;
 use vbisweep::sweep::{
-    clear_sweep_outputs, holds_other_sweep, run, Plan, Progress, RunOptions, RunSummary, SweepSpec,
+    clear_sweep_outputs, holds_other_sweep, run, Plan, RunOptions, RunSummary, SweepSpec,
 };
-
-struct Quiet;
-
-impl Progress for Quiet {
-    fn start(&self, _total: u64, _done: u64) {}
-    fn inc(&self, _n: u64) {}
-    fn finish(&self) {}
-}
 
 fn fixture_text(name: &str) -> String {
     fs::read_to_string(fixture(name)).unwrap()

@@ -7,23 +7,16 @@
 
 mod common;
 
+use common::Quiet;
 use common::{assert_input, run_bin as vbisweep, text, SEC41_BASE as BASE};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 use std::process::Output;
 use vbisweep::scenario::Doc;
-use vbisweep::sweep::{run, Plan, Progress, RunOptions, SweepSpec};
+use vbisweep::sweep::{run, Plan, RunOptions, SweepSpec};
 use vbisweep::Error;
 
 const FILE: &str = "sweeps/bad_case.toml";
-
-struct Quiet;
-
-impl Progress for Quiet {
-    fn start(&self, _total: u64, _done: u64) {}
-    fn inc(&self, _n: u64) {}
-    fn finish(&self) {}
-}
 
 /// The base scenario followed by `tail`.
 fn sweep(tail: &str) -> String {

@@ -224,8 +224,15 @@ struct Part {
     buckets: Buckets,
 }
 
-/// The jobs table of a finished sweep in `dir`, its metadata's spec, and its axes.
+/// The jobs table of a finished sweep in `dir`, its metadata's spec, and its axes' keys.
 pub(crate) fn finished_jobs(dir: &Path) -> Result<(PathBuf, Table, String, Vec<String>)> {
+    let (path, jobs, spec, axes) = finished_sweep(dir)?;
+    Ok((path, jobs, spec, axes.concat()))
+}
+
+/// The jobs table of a finished sweep in `dir`, its metadata's spec, and the keys of each of
+/// its axes (several for a zipped axis).
+fn finished_sweep(dir: &Path) -> Result<(PathBuf, Table, String, Vec<Vec<String>>)> {
     let path = dir.join("jobs.parquet");
     if !path.is_file() {
         return Err(Error::output(
@@ -236,7 +243,7 @@ pub(crate) fn finished_jobs(dir: &Path) -> Result<(PathBuf, Table, String, Vec<S
     }
     let (jobs, meta) = read_table(&path)?;
     let spec = sweep_spec(&path, &meta)?.to_string();
-    let axes = axes_of(&path, &spec)?.concat();
+    let axes = axes_of(&path, &spec)?;
     Ok((path, jobs, spec, axes))
 }
 
@@ -253,17 +260,7 @@ pub(crate) fn show(data: &ColumnData, i: usize) -> String {
 
 /// Write `DIR/stats.parquet`: statistics over the axis `over` of the finished sweep in `dir`.
 pub fn write_stats(dir: &Path, over: &str) -> Result<StatsSummary> {
-    let jobs_path = dir.join("jobs.parquet");
-    if !jobs_path.is_file() {
-        return Err(Error::output(
-            &jobs_path,
-            "not found: expected the folder of a finished sweep (`vbisweep run`, or \
-             `vbisweep merge` of its shards)",
-        ));
-    }
-    let (jobs, meta) = read_table(&jobs_path)?;
-    let spec = sweep_spec(&jobs_path, &meta)?;
-    let axes = axes_of(&jobs_path, spec)?;
+    let (jobs_path, jobs, spec, axes) = finished_sweep(dir)?;
     if !axes.iter().flatten().any(|a| a == over) {
         return Err(Error::input(
             "--over",
@@ -306,7 +303,7 @@ pub fn write_stats(dir: &Path, over: &str) -> Result<StatsSummary> {
     // The sweep's own file: marked with its spec (so that a reader can tell it from a stale
     // one, and a later `stats` may replace it), written under the folder's lock.
     let _lock = FolderLock::acquire(&Layout::new(dir, None))?;
-    refuse_unless_ours(&path, spec, "overwrite")?;
+    refuse_unless_ours(&path, &spec, "overwrite")?;
     let note = serde_json::json!({
         "over": over,
         "group_axes": others,
@@ -317,7 +314,7 @@ pub fn write_stats(dir: &Path, over: &str) -> Result<StatsSummary> {
         &out,
         &[
             ("vbisweep.stats".to_string(), note.to_string()),
-            ("vbisweep.spec".to_string(), spec.to_string()),
+            ("vbisweep.spec".to_string(), spec.clone()),
         ],
     )?;
     Ok(StatsSummary {

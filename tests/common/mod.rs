@@ -1,5 +1,5 @@
 //! What several test binaries share: the relative error, the fixtures, the binary launcher,
-//! the sprung-mass car and the assertion on input errors. Each binary uses part of it, so the
+//! the sprung-mass car, the assertion on input errors and a silent sweep progress. Each binary uses part of it, so the
 //! items that one binary leaves unused are not warnings.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -10,6 +10,7 @@ use std::process::{Command, Output};
 use vbisweep::output::{ColumnData, Table};
 use vbisweep::solver::vbi::{identical_cars, CarModel, ContactLayout, VbiRun, VehicleEquations};
 use vbisweep::solver::{BridgeForm, Newmark, PreparedBridge};
+use vbisweep::sweep::Progress;
 use vbisweep::units::G;
 use vbisweep::Error;
 
@@ -199,4 +200,13 @@ pub fn i64s(t: &Table, name: &str) -> Vec<i64> {
         Some(ColumnData::I64(v)) => v.clone(),
         other => panic!("column {name}: expected i64, got {other:?}"),
     }
+}
+
+/// A sweep progress that shows nothing.
+pub struct Quiet;
+
+impl Progress for Quiet {
+    fn start(&self, _total: u64, _done: u64) {}
+    fn inc(&self, _n: u64) {}
+    fn finish(&self) {}
 }
